@@ -14,11 +14,10 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use serde_json::{Value, json};
 
 use chairsim::engine::{self, Precision, RunOptions};
-use chairsim::error::Error;
 use chairsim::model::{self, CRASH_OUTPUTS, TRACE_COLUMNS};
 use chairsim::output::write_atomically;
 use chairsim::params::{self, Kind, ParamSpec};
-use chairsim::study::Study;
+use chairsim::study::{Model as StudyModel, Study};
 
 /// Monte Carlo crash simulation of wheelchair occupants in rail vehicles.
 ///
@@ -118,7 +117,7 @@ impl From<PrecisionArg> for Precision {
 pub enum ModelArg {
     /// The crash model.
     Crash,
-    /// The ride model (seed 001; its parameters, not yet usable in studies).
+    /// The ride model (seed 001, `model = "ride"` in studies).
     Ride,
 }
 
@@ -166,6 +165,9 @@ pub struct SimulateArgs {
     /// Record a --trace / --plot row every N integration steps (of dt_ms each).
     #[arg(long, value_name = "N", default_value_t = 1, value_parser = threads_parser())]
     pub trace_every: usize,
+    /// Without a study: which model's defaults to simulate.
+    #[arg(long, value_enum, conflicts_with = "study")]
+    pub model: Option<ModelArg>,
 }
 
 #[derive(Debug, Args)]
@@ -239,20 +241,13 @@ fn run_cmd(args: RunArgs) -> Result<ExitCode> {
         backend: args.backend.into(),
     };
     if study.is_ranking() {
-        if args.backend == Backend::Gpu {
-            return Err(Error::input(
-                "command line",
-                "--backend",
-                "ranking studies (sampler = \"saltelli\" or \"morris\") run on the CPU engine; use --backend cpu or auto",
-            )
-            .into());
-        }
         let ranking = chairsim::ranking::RunOptions {
             out_dir: opts.out_dir.clone(),
             samples: opts.samples,
             seed: opts.seed,
             precision: opts.precision,
             threads: opts.threads,
+            backend: opts.backend,
         };
         return chairsim::ranking::cli::run_cmd(&study, &ranking);
     }
@@ -315,17 +310,42 @@ fn write_run_summary(
             .collect();
         writeln!(w, "  status: {}", parts.join(", "))?;
     }
-    let selected = |name: &str| study.outputs.iter().any(|&o| CRASH_OUTPUTS[o].name == name);
+    let selected = |name: &str| {
+        study
+            .outputs
+            .iter()
+            .any(|&o| study.output_specs()[o].name == name)
+    };
     let mut header = false;
-    for name in [
-        "head_excursion_m",
-        "knee_excursion_m",
-        "pelvis_slide_m",
-        "wheelchair_travel_m",
-        "head_peak_g",
-        "hic15",
-        "impact_speed_mps",
-    ] {
+    let (quantiles, proportions): (&[&str], &[&str]) = match study.model {
+        StudyModel::Crash => (
+            &[
+                "head_excursion_m",
+                "knee_excursion_m",
+                "pelvis_slide_m",
+                "wheelchair_travel_m",
+                "head_peak_g",
+                "hic15",
+                "impact_speed_mps",
+            ],
+            &["contact", "tipped", "ejected"],
+        ),
+        StudyModel::Ride => (
+            &[
+                "chest_av",
+                "head_av",
+                "annoyance_head_pct",
+                "pitch_max_deg",
+                "roll_max_deg",
+                "roll_margin_deg",
+                "pitch_margin_up_deg",
+                "pitch_margin_down_deg",
+                "wheel_load_min_n",
+            ],
+            &["lift_off"],
+        ),
+    };
+    for &name in quantiles {
         let Some(s) = r.summary.numeric(name).filter(|s| s.moments.count > 0) else {
             continue;
         };
@@ -351,7 +371,7 @@ fn write_run_summary(
         )?;
     }
     let mut probs = Vec::new();
-    for name in ["contact", "tipped", "ejected"] {
+    for &name in proportions {
         let stat = r.summary.numeric(name).filter(|s| s.proportion.n > 0);
         if let Some(s) = stat.filter(|_| selected(name)) {
             let (lo, hi) = s.proportion.wilson_interval(chairsim::stats::Z95);
@@ -392,27 +412,63 @@ fn write_run_summary(
 fn simulate_cmd(args: SimulateArgs) -> Result<ExitCode> {
     let mut study = match &args.study {
         Some(path) => Study::from_file(path)?,
-        None => Study::from_defaults(),
+        None => match args.model {
+            Some(ModelArg::Ride) => Study::from_defaults_for(StudyModel::Ride),
+            _ => Study::from_defaults(),
+        },
     };
     study.apply_overrides(args.set.iter().map(String::as_str))?;
     print_warnings(&study);
+    if study.model == StudyModel::Ride {
+        return simulate_ride(&args, &study);
+    }
     let params = study.nominal();
     let values = if args.trace.is_some() || args.plot.is_some() {
         let (outcome, rows) = model::simulate_traced(&params, &study.tables, args.trace_every);
         if let Some(path) = &args.trace {
-            write_trace(path, &rows)?;
+            write_trace(path, TRACE_COLUMNS, &rows)?;
         }
         if let Some(path) = &args.plot {
-            plot_trace(path, &study, &rows)?;
+            plot_trace(path, &study, TRACE_COLUMNS, PLOT_PANELS, &rows)?;
         }
         outcome.values()
     } else {
         model::simulate(&params, &study.tables).values()
     };
-    // Registry order (a serde_json map would sort the keys).
+    print_outcome(CRASH_OUTPUTS, &values)
+}
+
+/// `simulate` for a ride study: the nominal scenario in f64.
+fn simulate_ride(args: &SimulateArgs, study: &Study) -> Result<ExitCode> {
+    use chairsim::ride;
+    let params = study.ride_nominal();
+    let values = if args.trace.is_some() || args.plot.is_some() {
+        let (outcome, rows) = ride::simulate_traced(&params, &study.ride_tables, args.trace_every);
+        if let Some(path) = &args.trace {
+            write_trace(path, ride::RIDE_TRACE_COLUMNS, &rows)?;
+        }
+        if let Some(path) = &args.plot {
+            plot_trace(
+                path,
+                study,
+                ride::RIDE_TRACE_COLUMNS,
+                RIDE_PLOT_PANELS,
+                &rows,
+            )?;
+        }
+        outcome.values()
+    } else {
+        ride::simulate(&params, &study.ride_tables).values()
+    };
+    print_outcome(ride::RIDE_OUTPUTS, &values)
+}
+
+/// Prints one scenario's outcome as JSON, in registry order (a serde_json
+/// map would sort the keys).
+fn print_outcome(specs: &[chairsim::model::OutputSpec], values: &[f64]) -> Result<ExitCode> {
     let mut text = String::from("{\n");
-    for (i, (spec, &v)) in CRASH_OUTPUTS.iter().zip(values.iter()).enumerate() {
-        let sep = if i + 1 < CRASH_OUTPUTS.len() { "," } else { "" };
+    for (i, (spec, &v)) in specs.iter().zip(values.iter()).enumerate() {
+        let sep = if i + 1 < specs.len() { "," } else { "" };
         text.push_str(&format!(
             "  {}: {}{sep}\n",
             Value::from(spec.name),
@@ -426,9 +482,9 @@ fn simulate_cmd(args: SimulateArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn write_trace(path: &Path, rows: &[Vec<f64>]) -> Result<()> {
+fn write_trace(path: &Path, columns: &[&str], rows: &[Vec<f64>]) -> Result<()> {
     write_atomically(path, |w| {
-        writeln!(w, "{}", TRACE_COLUMNS.join(","))?;
+        writeln!(w, "{}", columns.join(","))?;
         for row in rows {
             for (i, v) in row.iter().enumerate() {
                 if i > 0 {
@@ -488,11 +544,70 @@ const PLOT_PANELS: &[(&str, &[&str])] = &[
     ),
 ];
 
+/// The ride trace plot's panels: the road under the wheels, the frame's
+/// motion, the occupant's weighted accelerations (what a_v is made of) and
+/// the wheel loads (lift-off shows as a load of 0).
+const RIDE_PLOT_PANELS: &[(&str, &[&str])] = &[
+    (
+        "road under the wheels, wheel-radius filtered (m)",
+        &[
+            "effective_rl_m",
+            "effective_rr_m",
+            "effective_cl_m",
+            "effective_cr_m",
+            "frame_z_m",
+        ],
+    ),
+    (
+        "frame and occupant rotation (deg)",
+        &[
+            "frame_pitch_deg",
+            "frame_roll_deg",
+            "chest_pitch_deg",
+            "head_pitch_deg",
+        ],
+    ),
+    (
+        "acceleration (m/s²)",
+        &[
+            "seat_az_mps2",
+            "chest_az_mps2",
+            "head_az_mps2",
+            "head_ax_mps2",
+        ],
+    ),
+    (
+        "ISO 2631-1 weighted acceleration (m/s²)",
+        &[
+            "chest_awx_mps2",
+            "chest_awz_mps2",
+            "head_awx_mps2",
+            "head_awz_mps2",
+        ],
+    ),
+    (
+        "wheel load (N)",
+        &[
+            "load_rl_n",
+            "load_rr_n",
+            "load_cl_n",
+            "load_cr_n",
+            "cushion_n",
+        ],
+    ),
+];
+
 /// Plots the trace (time, the first column, on the x axis).
-fn plot_trace(path: &Path, study: &Study, rows: &[Vec<f64>]) -> Result<()> {
+fn plot_trace(
+    path: &Path,
+    study: &Study,
+    columns: &[&str],
+    panels: &[(&str, &[&str])],
+    rows: &[Vec<f64>],
+) -> Result<()> {
     let time: Vec<f64> = rows.iter().map(|r| r[0]).collect();
-    let column = |name: &str| TRACE_COLUMNS.iter().position(|c| *c == name);
-    let panels: Vec<chairsim::plot::Panel> = PLOT_PANELS
+    let column = |name: &str| columns.iter().position(|c| *c == name);
+    let panels: Vec<chairsim::plot::Panel> = panels
         .iter()
         .map(|(label, names)| chairsim::plot::Panel {
             y_label: label.to_string(),

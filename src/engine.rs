@@ -27,13 +27,14 @@ use serde_json::{Value, json};
 
 use crate::error::{Error, Result};
 use crate::gpu::{CrashKernel, Gpu, GpuError};
-use crate::model::{self, CRASH_OUTPUTS, OutputKind, OutputSpec, Tables};
+use crate::model::{self, OutputKind, OutputSpec, Tables};
 use crate::output::AtomicFile;
-use crate::params::{CRASH_PARAMS, CrashParams, Kind};
+use crate::params::{CrashParams, Kind};
 use crate::real::Real;
+use crate::ride::{self, RideParams, RideSetup, RideTables};
 use crate::sampling::PointSet;
 use crate::stats::StudySummary;
-use crate::study::{ClampMask, Study};
+use crate::study::{ClampMask, Model, Study};
 
 /// Scenarios per chunk: the unit of parallel work, of summary merging and of
 /// progress reports.
@@ -112,7 +113,7 @@ fn gpu_error(e: GpuError) -> Error {
     }
 }
 
-fn is_gpu_failure(e: &Error) -> bool {
+pub(crate) fn is_gpu_failure(e: &Error) -> bool {
     matches!(e, Error::Io { action, .. } if *action == GPU_FAILED)
 }
 
@@ -171,6 +172,33 @@ impl Engine {
                     Err(e) => Ok(note(format!("GPU not used: {e}"))),
                 }
             }
+        }
+    }
+
+    /// [`Engine::select`] for a study's model: the ride model runs on the
+    /// CPU engine only (its WGSL twin is not wired into the engine), so
+    /// `gpu` is an error for it and `auto` notes why it used the CPU.
+    pub fn for_study(study: &Study, backend: Backend, precision: Precision) -> Result<Self> {
+        match (study.model, backend) {
+            (Model::Crash, _) => Self::select(backend, precision),
+            (Model::Ride, Backend::Cpu) => Ok(Engine::cpu()),
+            (Model::Ride, Backend::Gpu) => Err(Error::input(
+                "command line",
+                "--backend",
+                "the ride model runs on the CPU engine only; use --backend cpu or auto",
+            )),
+            (Model::Ride, Backend::Auto) => Ok(Engine {
+                gpu: None,
+                note: Some("the ride model runs on the CPU engine".to_string()),
+            }),
+        }
+    }
+
+    /// The CPU engine, after the GPU failed with `e` under `--backend auto`.
+    pub fn cpu_after(e: &Error) -> Self {
+        Engine {
+            gpu: None,
+            note: Some(format!("fell back to the CPU: {e}: {}", source_text(e))),
         }
     }
 
@@ -249,19 +277,175 @@ pub fn scenario_steps(p: &CrashParams<f64>) -> u64 {
         .max(0.0) as u64
 }
 
-/// One simulated scenario.
-struct Row {
-    params: CrashParams<f64>,
+/// One simulated scenario, of either model.
+pub(crate) struct Row {
+    /// The varied parameters' values as the parameter struct stores them
+    /// (booleans 0/1, choices as codes), in `study.varied` order.
+    pub inputs: Vec<f64>,
     /// The varied parameters clamped into their valid range.
-    clamped: ClampMask,
-    outputs: [f64; CRASH_OUTPUTS.len()],
+    pub clamped: ClampMask,
+    /// Integration steps, settling included.
+    pub steps: u64,
+    /// Every output, in the model's registry order ([`Study::output_specs`]).
+    pub outputs: Vec<f64>,
+}
+
+/// Per-task scratch of a unit-point callback: `u`, one coordinate per
+/// varied parameter, and `ab`, room for a Saltelli base row (2k).
+pub(crate) struct PointScratch {
+    pub u: Vec<f64>,
+    pub ab: Vec<f64>,
+}
+
+/// A study's tables in the engine's float type, cast once per run.
+pub(crate) struct RunTables<T> {
+    crash: Tables<T>,
+    ride: RideTables<T>,
+}
+
+impl<T: Real> RunTables<T> {
+    pub(crate) fn of(study: &Study) -> Self {
+        RunTables {
+            crash: study.tables.cast(),
+            ride: study.ride_tables.cast(),
+        }
+    }
+}
+
+/// A parameter struct (all f64 fields) as a slice.
+fn fields_of<P: bytemuck::Pod>(p: &P) -> &[f64] {
+    bytemuck::cast_slice(std::slice::from_ref(p))
+}
+
+/// The varied parameters' values out of a parameter struct's fields.
+fn varied_inputs(study: &Study, fields: &[f64]) -> Vec<f64> {
+    study.varied.iter().map(|v| fields[v.field]).collect()
+}
+
+/// One ride scenario on the CPU, as [`ride::simulate`] runs it (set-up and
+/// limits in f64 from the parameters rounded to `T`), with its step count.
+fn ride_row<T: Real>(p: &RideParams<f64>, tables: &RideTables<T>) -> (Vec<f64>, u64) {
+    let p = p.cast::<T>().to_f64();
+    let setup = RideSetup::new(&p, tables);
+    let limits = ride::limits(&p, &setup);
+    let outcome = ride::run_setup(&setup.cast(), &limits, tables, 0, &mut |_, _, _, _| {});
+    (outcome.values().to_vec(), u64::from(setup.steps))
+}
+
+/// Simulates the `count` scenarios whose unit points `point(j, scratch)`
+/// puts in `scratch.u`, in parallel, returned in `j` order: on the CPU, or
+/// with `gpu` (crash model, `T = f32`) sampled on the CPU and integrated on
+/// the device. What both the Monte Carlo runs and the ranking designs run.
+pub(crate) fn simulate_points<T: Real>(
+    study: &Study,
+    tables: &RunTables<T>,
+    pool: &rayon::ThreadPool,
+    gpu: Option<&CrashKernel>,
+    count: usize,
+    point: &(dyn Fn(usize, &mut PointScratch) + Sync),
+) -> Result<Vec<Row>> {
+    let k = study.dims();
+    let scratch = || PointScratch {
+        u: vec![0.0; k],
+        ab: vec![0.0; 2 * k],
+    };
+    let rows = match (study.model, gpu) {
+        (Model::Crash, None) => pool.install(|| {
+            (0..count)
+                .into_par_iter()
+                .map_init(scratch, |s, j| {
+                    point(j, s);
+                    let (params, clamped) = study.scenario_at(&s.u);
+                    let outcome = model::simulate::<T>(&params.cast(), &tables.crash);
+                    Row {
+                        inputs: varied_inputs(study, fields_of(&params)),
+                        clamped,
+                        steps: scenario_steps(&params),
+                        outputs: outcome.values().to_vec(),
+                    }
+                })
+                .collect()
+        }),
+        (Model::Crash, Some(kernel)) => {
+            let sampled: Vec<(CrashParams<f64>, ClampMask)> = pool.install(|| {
+                (0..count)
+                    .into_par_iter()
+                    .map_init(scratch, |s, j| {
+                        point(j, s);
+                        study.scenario_at(&s.u)
+                    })
+                    .collect()
+            });
+            let p32: Vec<CrashParams<f32>> = sampled.iter().map(|(p, _)| p.cast()).collect();
+            let outcomes = kernel
+                .simulate(&p32, &study.tables.cast())
+                .map_err(gpu_error)?;
+            sampled
+                .into_iter()
+                .zip(outcomes)
+                .map(|((params, clamped), o)| Row {
+                    inputs: varied_inputs(study, fields_of(&params)),
+                    clamped,
+                    steps: scenario_steps(&params),
+                    outputs: o.values().to_vec(),
+                })
+                .collect()
+        }
+        (Model::Ride, _) => pool.install(|| {
+            (0..count)
+                .into_par_iter()
+                .map_init(scratch, |s, j| {
+                    point(j, s);
+                    let (params, clamped) = study.ride_scenario_at(&s.u);
+                    let (outputs, steps) = ride_row::<T>(&params, &tables.ride);
+                    Row {
+                        inputs: varied_inputs(study, fields_of(&params)),
+                        clamped,
+                        steps,
+                        outputs,
+                    }
+                })
+                .collect()
+        }),
+    };
+    Ok(rows)
 }
 
 /// What [`execute`] accumulates over the scenarios, in index order.
-struct Totals {
-    summary: StudySummary,
-    steps: u64,
-    clamped: Vec<u64>,
+pub(crate) struct Totals {
+    pub summary: StudySummary,
+    pub steps: u64,
+    pub clamped: Vec<u64>,
+    /// Scenarios absorbed.
+    pub done: u64,
+}
+
+impl Totals {
+    pub(crate) fn new(study: &Study) -> Self {
+        Totals {
+            summary: StudySummary::for_outputs(study.output_specs()),
+            steps: 0,
+            clamped: vec![0; study.dims()],
+            done: 0,
+        }
+    }
+
+    /// Adds one chunk's rows, in order: their summary is merged as a whole,
+    /// so that results depend on the chunk boundaries only.
+    pub(crate) fn absorb(&mut self, study: &Study, rows: &[Row]) {
+        let mut chunk = StudySummary::for_outputs(study.output_specs());
+        for row in rows {
+            chunk.push(&row.outputs);
+            self.steps += row.steps;
+            let mut mask = row.clamped;
+            while mask != 0 {
+                self.clamped[mask.trailing_zeros() as usize] += 1;
+                mask &= mask - 1;
+            }
+        }
+        self.summary.merge(&chunk);
+        self.done += rows.len() as u64;
+    }
 }
 
 fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
@@ -289,13 +473,8 @@ fn execute<T: Real>(
     progress: &dyn Fn(u64),
     sink: &mut dyn FnMut(u64, &[Row]) -> Result<()>,
 ) -> Result<Totals> {
-    let tables: Tables<T> = study.tables.cast();
-    let dims = study.dims();
-    let mut totals = Totals {
-        summary: StudySummary::new(),
-        steps: 0,
-        clamped: vec![0; dims],
-    };
+    let tables = RunTables::<T>::of(study);
+    let mut totals = Totals::new(study);
     let span = match gpu {
         Some(k) => chunk_size * (k.batch_size() as u64 / chunk_size).clamp(1, GPU_CHUNKS),
         None => chunk_size,
@@ -303,63 +482,15 @@ fn execute<T: Real>(
     let mut start = 0u64;
     while start < samples {
         let end = start.saturating_add(span).min(samples);
-        let rows: Vec<Row> = match gpu {
-            None => pool.install(|| {
-                (start..end)
-                    .into_par_iter()
-                    .map_init(
-                        || vec![0.0; dims],
-                        |scratch, index| {
-                            let (params, clamped) =
-                                study.scenario_with_clamps(points, index, scratch);
-                            let outcome = model::simulate::<T>(&params.cast(), &tables);
-                            Row {
-                                params,
-                                clamped,
-                                outputs: outcome.values(),
-                            }
-                        },
-                    )
-                    .collect()
-            }),
-            Some(kernel) => {
-                let sampled: Vec<(CrashParams<f64>, ClampMask)> = pool.install(|| {
-                    (start..end)
-                        .into_par_iter()
-                        .map_init(
-                            || vec![0.0; dims],
-                            |scratch, index| study.scenario_with_clamps(points, index, scratch),
-                        )
-                        .collect()
-                });
-                let p32: Vec<CrashParams<f32>> = sampled.iter().map(|(p, _)| p.cast()).collect();
-                let outcomes = kernel
-                    .simulate(&p32, &study.tables.cast())
-                    .map_err(gpu_error)?;
-                sampled
-                    .into_iter()
-                    .zip(outcomes)
-                    .map(|((params, clamped), o)| Row {
-                        params,
-                        clamped,
-                        outputs: o.values(),
-                    })
-                    .collect()
+        let point = |j: usize, s: &mut PointScratch| {
+            if !s.u.is_empty() {
+                points.point(start + j as u64, &mut s.u);
             }
         };
+        let rows = simulate_points(study, &tables, pool, gpu, (end - start) as usize, &point)?;
         for (c, rows) in rows.chunks(chunk_size as usize).enumerate() {
             let first = start + c as u64 * chunk_size;
-            let mut chunk = StudySummary::new();
-            for row in rows {
-                chunk.push(&row.outputs);
-                totals.steps += scenario_steps(&row.params);
-                let mut mask = row.clamped;
-                while mask != 0 {
-                    totals.clamped[mask.trailing_zeros() as usize] += 1;
-                    mask &= mask - 1;
-                }
-            }
-            totals.summary.merge(&chunk);
+            totals.absorb(study, rows);
             sink(first, rows)?;
             progress(first + rows.len() as u64);
         }
@@ -445,7 +576,7 @@ pub fn run_study(study: &Study, opts: &RunOptions, progress: &dyn Fn(u64)) -> Re
     let out = &opts.out_dir;
     let created = !out.exists();
     std::fs::create_dir_all(out).map_err(|e| Error::io("cannot create directory", out, e))?;
-    let result = Engine::select(opts.backend, opts.precision)
+    let result = Engine::for_study(study, opts.backend, opts.precision)
         .and_then(|engine| run_study_on(study, opts, &engine, progress));
     if result.is_err() && created {
         // Only succeeds if the directory is still empty.
@@ -465,11 +596,7 @@ pub fn run_study_on(
 ) -> Result<RunResult> {
     match run_into(study, opts, engine, CHUNK, progress) {
         Err(e) if opts.backend == Backend::Auto && is_gpu_failure(&e) => {
-            let cpu = Engine {
-                gpu: None,
-                note: Some(format!("fell back to the CPU: {e}: {}", source_text(&e))),
-            };
-            run_into(study, opts, &cpu, CHUNK, progress)
+            run_into(study, opts, &Engine::cpu_after(&e), CHUNK, progress)
         }
         r => r,
     }
@@ -569,7 +696,7 @@ pub fn csv_header(study: &Study) -> String {
     }
     for &o in &study.outputs {
         h.push(',');
-        h.push_str(CRASH_OUTPUTS[o].name);
+        h.push_str(study.output_specs()[o].name);
     }
     h.push('\n');
     h
@@ -577,11 +704,9 @@ pub fn csv_header(study: &Study) -> String {
 
 fn csv_row(line: &mut String, index: u64, study: &Study, row: &Row, f32_out: bool) {
     let _ = write!(line, "{index}");
-    let inputs: &[f64] = bytemuck::cast_slice(std::slice::from_ref(&row.params));
-    for v in &study.varied {
+    for (v, &x) in study.varied.iter().zip(&row.inputs) {
         line.push(',');
-        let x = inputs[v.field];
-        match CRASH_PARAMS[v.field].kind {
+        match v.spec().kind {
             Kind::Real | Kind::Path => {
                 let _ = write!(line, "{x}");
             }
@@ -596,7 +721,7 @@ fn csv_row(line: &mut String, index: u64, study: &Study, row: &Row, f32_out: boo
     }
     for &o in &study.outputs {
         line.push(',');
-        write_output(line, &CRASH_OUTPUTS[o], row.outputs[o], f32_out);
+        write_output(line, &study.output_specs()[o], row.outputs[o], f32_out);
     }
     line.push('\n');
 }
@@ -648,7 +773,7 @@ pub fn output_json(spec: &OutputSpec, v: f64) -> Value {
 fn selected_summary(study: &Study, summary: &StudySummary) -> Value {
     let mut v = summary.to_json();
     if let Value::Object(m) = &mut v {
-        for (i, spec) in CRASH_OUTPUTS.iter().enumerate() {
+        for (i, spec) in study.output_specs().iter().enumerate() {
             if spec.name != "status" && !study.outputs.contains(&i) {
                 m.remove(spec.name);
                 m.remove(&format!("{}_counts", spec.name));
@@ -697,7 +822,7 @@ fn summary_json(study: &Study, precision: Precision, r: &RunResult) -> Value {
         "samples": samples,
         "seed": seed,
         "sampler": study.sampler.name(),
-        "outputs": study.outputs.iter().map(|&o| CRASH_OUTPUTS[o].name).collect::<Vec<_>>(),
+        "outputs": study.outputs.iter().map(|&o| study.output_specs()[o].name).collect::<Vec<_>>(),
         "varied": varied,
         "fixed": fixed,
         "summary": selected_summary(study, summary),

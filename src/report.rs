@@ -26,7 +26,7 @@ use serde_json::Value;
 
 use crate::dist::Distribution;
 use crate::error::{Error, Result};
-use crate::model::{CRASH_OUTPUTS, OutputKind};
+use crate::model::OutputKind;
 use crate::output::write_atomically;
 use crate::ranking::{ConvergencePoint, IndexSet, Method, OutputRanking, Ranking, RunInfo};
 use crate::sensitivity::Space;
@@ -437,10 +437,7 @@ fn probability_section(h: &mut String, s: &Value) -> Result<()> {
 }
 
 fn unit_of(name: &str) -> &'static str {
-    CRASH_OUTPUTS
-        .iter()
-        .find(|o| o.name == name)
-        .map_or("", |o| o.unit)
+    crate::study::output_spec_named(name).map_or("", |o| o.unit)
 }
 
 fn axis_label(name: &str) -> String {
@@ -459,11 +456,7 @@ fn distribution_section(
     h.push_str("<h2>Output distributions</h2>\n");
     let real: Vec<&String> = outputs
         .iter()
-        .filter(|o| {
-            CRASH_OUTPUTS
-                .iter()
-                .any(|c| c.name == o.as_str() && c.kind == OutputKind::Real)
-        })
+        .filter(|o| crate::study::output_spec_named(o).is_some_and(|c| c.kind == OutputKind::Real))
         .collect();
     if real.is_empty() {
         h.push_str("<p class=\"note\">No real-valued output in this run.</p>\n");

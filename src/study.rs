@@ -5,7 +5,7 @@
 //! ```toml
 //! [study]
 //! name = "rail-reference"   # default: the file stem
-//! model = "crash"           # default "crash"; "ride" is not implemented yet
+//! model = "crash"           # default "crash"; or "ride" (MODEL.md §3, seed 001)
 //! samples = 10000           # default 1000
 //! sampler = "sobol"         # random | lhs | sobol (default random) | saltelli | morris
 //! seed = 42                 # default 0
@@ -41,6 +41,7 @@ use crate::error::{Error, Result, did_you_mean};
 use crate::injury::INJURY_BIN_S;
 use crate::model::{CRASH_OUTPUTS, OutputKind, Tables};
 use crate::params::{self, CRASH_PARAMS, CrashParams, Kind, OBSTACLE_NONE, PULSE_FILE, ParamSpec};
+use crate::ride::{RIDE_OUTPUTS, RIDE_PARAMS, RideParams, RideTables};
 use crate::sampling::{PointSet, Sampler, SamplingError};
 
 /// Which model a study runs.
@@ -48,12 +49,57 @@ use crate::sampling::{PointSet, Sampler, SamplingError};
 pub enum Model {
     /// The crash model (MODEL.md §2).
     Crash,
+    /// The ride model (MODEL.md §3, seed 001).
+    Ride,
 }
 
 impl Model {
     pub fn name(self) -> &'static str {
         match self {
             Model::Crash => "crash",
+            Model::Ride => "ride",
+        }
+    }
+
+    /// The model's per-scenario numeric parameters, in struct order
+    /// ([`Varied::field`] indexes this).
+    pub fn params(self) -> &'static [ParamSpec] {
+        match self {
+            Model::Crash => CRASH_PARAMS,
+            Model::Ride => RIDE_PARAMS,
+        }
+    }
+
+    /// The model's outputs, in outcome order ([`Study::outputs`] indexes
+    /// this).
+    pub fn outputs(self) -> &'static [crate::model::OutputSpec] {
+        match self {
+            Model::Crash => CRASH_OUTPUTS,
+            Model::Ride => RIDE_OUTPUTS,
+        }
+    }
+
+    /// The outputs a ranking study of this model ranks by default.
+    pub fn default_rank_outputs(self) -> &'static [&'static str] {
+        match self {
+            Model::Crash => DEFAULT_RANK_OUTPUTS,
+            Model::Ride => DEFAULT_RIDE_RANK_OUTPUTS,
+        }
+    }
+
+    /// Looks a parameter up by name, file parameters included.
+    fn spec(self, name: &str) -> Option<&'static ParamSpec> {
+        match self {
+            Model::Crash => params::crash_spec(name),
+            Model::Ride => crate::ride::ride_param_specs().find(|s| s.name == name),
+        }
+    }
+
+    /// Every parameter name, file parameters included (for suggestions).
+    fn param_names(self) -> Vec<&'static str> {
+        match self {
+            Model::Crash => params::crash_param_specs().map(|s| s.name).collect(),
+            Model::Ride => crate::ride::ride_param_specs().map(|s| s.name).collect(),
         }
     }
 }
@@ -112,14 +158,20 @@ pub const TARGET_N_START: u64 = 256;
 /// The outputs a ranking study ranks unless `rank_outputs` says otherwise.
 pub const DEFAULT_RANK_OUTPUTS: &[&str] =
     &["head_excursion_m", "knee_excursion_m", "impact_speed_mps"];
+/// The outputs a ride ranking study ranks unless `rank_outputs` says
+/// otherwise: the head and chest total values (seed 001's two measures).
+pub const DEFAULT_RIDE_RANK_OUTPUTS: &[&str] = &["head_av", "chest_av"];
 
 /// One varied parameter: a dimension of the study's point set.
 #[derive(Clone, Debug)]
 pub struct Varied {
     /// Registry name.
     pub name: &'static str,
-    /// Index into [`CRASH_PARAMS`] (= field position in [`CrashParams`]).
+    /// Index into the model's parameters ([`Model::params`]: [`CRASH_PARAMS`]
+    /// or [`RIDE_PARAMS`]) = field position in [`CrashParams`] or
+    /// [`RideParams`].
     pub field: usize,
+    spec: &'static ParamSpec,
     pub dist: Distribution,
     /// For `choice`: the registry code of each of the distribution's values
     /// (the distribution's quantile is an index into its own `values`).
@@ -136,7 +188,7 @@ pub struct Varied {
 impl Varied {
     /// The registry entry of this parameter.
     pub fn spec(&self) -> &'static ParamSpec {
-        &CRASH_PARAMS[self.field]
+        self.spec
     }
 
     /// Maps a coordinate `u` in (0, 1) to the value stored in [`CrashParams`]
@@ -177,13 +229,21 @@ pub struct Study {
     /// Monte Carlo points, or a ranking design.
     pub design: Design,
     pub seed: u64,
-    /// Selected outputs: indices into [`CRASH_OUTPUTS`], in the order given.
+    /// Selected outputs: indices into the model's outputs
+    /// ([`Model::outputs`]), in the order given.
     pub outputs: Vec<usize>,
     /// Ranking designs: the outputs to rank the factors by (indices into
-    /// [`CRASH_OUTPUTS`], real or boolean); empty for `Points`.
+    /// [`Model::outputs`], real or boolean); empty for `Points`.
     pub rank_outputs: Vec<usize>,
-    /// Defaults overridden by `[fixed]` (and `--set`).
+    /// Crash defaults overridden by `[fixed]` (and `--set`); the defaults
+    /// when the model is the ride model.
     pub base: CrashParams<f64>,
+    /// Ride defaults overridden by `[fixed]` (and `--set`); the defaults
+    /// when the model is the crash model.
+    pub ride_base: RideParams<f64>,
+    /// The road of `profile_file` (ride model).
+    pub ride_tables: RideTables<f64>,
+    pub profile_file: Option<PathBuf>,
     /// Varied parameters, in `[vary]` order.
     pub varied: Vec<Varied>,
     /// Tables loaded from `pulse_file` / `obstacle_law_file`.
@@ -228,6 +288,9 @@ impl Study {
             outputs: (0..CRASH_OUTPUTS.len()).collect(),
             rank_outputs: Vec::new(),
             base: CrashParams::defaults(),
+            ride_base: RideParams::defaults(),
+            ride_tables: RideTables::default(),
+            profile_file: None,
             varied: Vec::new(),
             tables: Tables::default(),
             pulse_file: None,
@@ -235,6 +298,14 @@ impl Study {
             source: "defaults".to_string(),
             warnings: Vec::new(),
         }
+    }
+
+    /// [`Study::from_defaults`] for a model: `simulate --model ride`.
+    pub fn from_defaults_for(model: Model) -> Self {
+        let mut s = Self::from_defaults();
+        s.model = model;
+        s.outputs = (0..model.outputs().len()).collect();
+        s
     }
 
     /// Reads and validates a study file. Relative paths inside it are
@@ -326,21 +397,59 @@ impl Study {
     /// parameter, in `[vary]` order), each mapped through its distribution
     /// ([`Varied::sample`]) onto the base parameters, and the varied
     /// parameters whose value was clamped. What the ranking designs use.
+    /// A crash study's scenario (see [`Study::ride_scenario_at`]).
     pub fn scenario_at(&self, u: &[f64]) -> (CrashParams<f64>, ClampMask) {
+        debug_assert_eq!(self.model, Model::Crash);
+        let mut p = self.base;
+        let clamped = self.apply_point(u, fields_mut(&mut p));
+        (p, clamped)
+    }
+
+    /// [`Study::scenario_at`] for a ride study.
+    pub fn ride_scenario_at(&self, u: &[f64]) -> (RideParams<f64>, ClampMask) {
+        debug_assert_eq!(self.model, Model::Ride);
+        let mut p = self.ride_base;
+        let clamped = self.apply_point(u, bytemuck::cast_slice_mut(std::slice::from_mut(&mut p)));
+        (p, clamped)
+    }
+
+    /// Writes each varied parameter's value at `u` into its field of the
+    /// model's parameter struct (as a slice); returns the clamp mask.
+    fn apply_point(&self, u: &[f64], fields: &mut [f64]) -> ClampMask {
         assert_eq!(
             u.len(),
             self.varied.len(),
             "one coordinate per varied parameter"
         );
-        let mut p = self.base;
         let mut clamped: ClampMask = 0;
-        let fields = fields_mut(&mut p);
         for (k, (v, &x)) in self.varied.iter().zip(u).enumerate() {
             let (value, was_clamped) = v.sample(x);
             fields[v.field] = value;
             clamped |= ClampMask::from(was_clamped) << k;
         }
-        (p, clamped)
+        clamped
+    }
+
+    /// The model's base parameters as a slice, one f64 per
+    /// [`Model::params`] entry.
+    pub fn base_fields(&self) -> &[f64] {
+        match self.model {
+            Model::Crash => bytemuck::cast_slice(std::slice::from_ref(&self.base)),
+            Model::Ride => bytemuck::cast_slice(std::slice::from_ref(&self.ride_base)),
+        }
+    }
+
+    /// The model's outputs ([`Study::outputs`] indexes them).
+    pub fn output_specs(&self) -> &'static [crate::model::OutputSpec] {
+        self.model.outputs()
+    }
+
+    /// A base parameter's value by name (the study's model).
+    fn base_get(&self, name: &str) -> Option<f64> {
+        match self.model {
+            Model::Crash => self.base.get(name),
+            Model::Ride => self.ride_base.get(name),
+        }
     }
 
     /// The sampler's name as a study file writes it: "saltelli" and
@@ -370,6 +479,16 @@ impl Study {
         p
     }
 
+    /// [`Study::nominal`] for a ride study.
+    pub fn ride_nominal(&self) -> RideParams<f64> {
+        let mut p = self.ride_base;
+        let fields: &mut [f64] = bytemuck::cast_slice_mut(std::slice::from_mut(&mut p));
+        for v in &self.varied {
+            fields[v.field] = v.value(0.5);
+        }
+        p
+    }
+
     /// Applies `--set NAME=VALUE` overrides, parsed by the parameter's kind
     /// (numbers, `true`/`false`, choice labels, file paths relative to the
     /// working directory) and validated like `[fixed]`, with the source
@@ -387,10 +506,10 @@ impl Study {
                 ));
             };
             let (name, value) = (name.trim(), value.trim());
-            let spec = lookup_param(SRC, name, name)?;
+            let spec = lookup_param(self.model, SRC, name, name)?;
             let parsed = match spec.kind {
                 Kind::Real => match value.parse::<f64>() {
-                    Ok(v) => ParamValue::Number(check_real(SRC, name, spec, v)?),
+                    Ok(v) => ParamValue::Number(check_real(self.model, SRC, name, spec, v)?),
                     Err(_) => {
                         return Err(Error::input(
                             SRC,
@@ -429,12 +548,18 @@ impl Study {
 
     fn set_value(&mut self, spec: &ParamSpec, value: ParamValue) {
         match value {
-            ParamValue::Number(v) => {
-                self.base.set(spec.name, v);
-            }
+            ParamValue::Number(v) => match self.model {
+                Model::Crash => {
+                    self.base.set(spec.name, v);
+                }
+                Model::Ride => {
+                    self.ride_base.set(spec.name, v);
+                }
+            },
             ParamValue::Path(p) => match spec.name {
                 "pulse_file" => self.pulse_file = Some(p),
                 "obstacle_law_file" => self.obstacle_law_file = Some(p),
+                "profile_file" => self.profile_file = Some(p),
                 other => unreachable!("unknown path parameter {other}"),
             },
         }
@@ -444,6 +569,9 @@ impl Study {
     /// `strict`: a `pulse_file` that the pulse shape never reads is an error
     /// (study files); otherwise it is dropped (`--set pulse_shape=...`).
     fn finish(&mut self, source: &str, strict: bool) -> Result<()> {
+        if self.model == Model::Ride {
+            return self.finish_ride(source, strict);
+        }
         let shapes = self.choice_codes("pulse_shape");
         let file_possible = shapes.contains(&PULSE_FILE);
         let section = if strict { "fixed." } else { "" };
@@ -496,20 +624,7 @@ impl Study {
                 ),
             ));
         }
-        let mut warnings = Vec::new();
-        for v in &self.varied {
-            if let Some(p) = v.clamp.filter(|&p| p > 0.0) {
-                let spec = v.spec();
-                warnings.push(format!(
-                    "{}: {}: {} puts {p:.1e} of its mass outside {} {}; samples there are clamped",
-                    self.source,
-                    v.name,
-                    v.dist.name(),
-                    spec.allowed_text(),
-                    unit_text(spec)
-                ));
-            }
-        }
+        let mut warnings = self.clamp_warnings();
         if self.obstacle_law_file.is_some()
             && self
                 .choice_codes("obstacle")
@@ -541,6 +656,98 @@ impl Study {
             tables.law_force_n = f;
         }
         self.tables = tables;
+        self.warnings = warnings;
+        Ok(())
+    }
+
+    /// A warning for each varied parameter whose distribution is clamped.
+    fn clamp_warnings(&self) -> Vec<String> {
+        let mut warnings = Vec::new();
+        for v in &self.varied {
+            if let Some(p) = v.clamp.filter(|&p| p > 0.0) {
+                let spec = v.spec();
+                warnings.push(format!(
+                    "{}: {}: {} puts {p:.1e} of its mass outside {} {}; samples there are clamped",
+                    self.source,
+                    v.name,
+                    v.dist.name(),
+                    spec.allowed_text(),
+                    unit_text(spec)
+                ));
+            }
+        }
+        warnings
+    }
+
+    /// [`Study::finish`] for a ride study: the road file, the step guard,
+    /// the design and the point set.
+    fn finish_ride(&mut self, source: &str, strict: bool) -> Result<()> {
+        use crate::ride::params::PROFILE_FILE;
+        let section = if strict { "fixed." } else { "" };
+        let file_possible = self.choice_codes("profile").contains(&PROFILE_FILE);
+        if file_possible && self.profile_file.is_none() {
+            return Err(Error::input(
+                source,
+                format!("{section}profile"),
+                "profile = \"file\" needs profile_file = \"ROAD.csv\" (columns x_m,left_z_m,right_z_m)",
+            ));
+        }
+        if !file_possible && self.profile_file.is_some() {
+            if strict {
+                return Err(Error::input(
+                    source,
+                    "fixed.profile_file",
+                    "profile_file is only read when profile = \"file\"; set profile = \"file\" or remove profile_file",
+                ));
+            }
+            self.profile_file = None;
+        }
+        let mut tables = RideTables::default();
+        if let Some(path) = &self.profile_file {
+            tables = load_road(path)?;
+        }
+        // The longest record: duration_s, or the road at the slowest speed
+        // (the built-in roads' longest is the combined one).
+        let slowest = self.smallest("speed_mps").max(1e-9);
+        let duration_s = if self.largest("duration_s") > 0.0 {
+            self.largest("duration_s")
+        } else {
+            let builtin = ["ditch_run_in_m", "ditch_width_m", "ditch_run_out_m"]
+                .iter()
+                .chain(&["step_run_in_m", "step_length_m", "step_run_out_m"])
+                .map(|n| self.largest(n))
+                .sum::<f64>()
+                + self.largest("wheelbase_m");
+            let file = tables
+                .left_x_m
+                .last()
+                .copied()
+                .unwrap_or(0.0)
+                .max(tables.right_x_m.last().copied().unwrap_or(0.0));
+            builtin.max(file) / slowest
+        };
+        let steps = duration_s / (self.ride_base.dt_ms * 1e-3);
+        if steps > MAX_SCENARIO_STEPS {
+            return Err(Error::input(
+                source,
+                format!("{section}duration_s"),
+                format!(
+                    "a record of up to {duration_s:.1} s at dt_ms = {} ms is {steps:.3e} integration steps per scenario, more than the {MAX_SCENARIO_STEPS:e} allowed (a guard against runaway runs); shorten the road or duration_s, raise speed_mps, or use a larger dt_ms",
+                    self.ride_base.dt_ms
+                ),
+            ));
+        }
+        let mut warnings = self.clamp_warnings();
+        self.check_design(source, strict, &mut warnings)?;
+        if let Err(e) = self.point_set() {
+            let field = match e {
+                SamplingError::TooManyDimensions { .. } => "vary",
+                _ => "study.samples",
+            };
+            let field = if strict { field } else { "--set" };
+            return Err(Error::input(source, field, e.to_string()));
+        }
+        self.ride_tables = tables;
         self.warnings = warnings;
         Ok(())
     }
@@ -657,7 +864,7 @@ impl Study {
                 None => vec![0, 1],
             },
             None => vec![CrashParams::<f64>::code(
-                self.base.get(name).expect("a registered parameter"),
+                self.base_get(name).expect("a registered parameter"),
             )],
         }
     }
@@ -667,7 +874,15 @@ impl Study {
     fn largest(&self, name: &str) -> f64 {
         match self.varied_named(name) {
             Some(v) => v.dist.support().1.min(v.spec().max),
-            None => self.base.get(name).expect("a registered parameter"),
+            None => self.base_get(name).expect("a registered parameter"),
+        }
+    }
+
+    /// The smallest value a real parameter takes (see [`Study::largest`]).
+    fn smallest(&self, name: &str) -> f64 {
+        match self.varied_named(name) {
+            Some(v) => v.dist.support().0.max(v.spec().min),
+            None => self.base_get(name).expect("a registered parameter"),
         }
     }
 
@@ -675,13 +890,13 @@ impl Study {
     /// for bools), plus the file parameters in use.
     pub fn base_json(&self) -> serde_json::Value {
         let mut map = serde_json::Map::new();
-        for spec in CRASH_PARAMS {
-            let v = self.base.get(spec.name).unwrap_or(f64::NAN);
+        for (spec, &v) in self.model.params().iter().zip(self.base_fields()) {
             map.insert(spec.name.to_string(), param_json(spec, v));
         }
         for (name, path) in [
             ("pulse_file", &self.pulse_file),
             ("obstacle_law_file", &self.obstacle_law_file),
+            ("profile_file", &self.profile_file),
         ] {
             if let Some(p) = path {
                 map.insert(name.to_string(), p.display().to_string().into());
@@ -689,6 +904,15 @@ impl Study {
         }
         serde_json::Value::Object(map)
     }
+}
+
+/// An output of either model by name (the two registries share only
+/// `status`, a label in both).
+pub fn output_spec_named(name: &str) -> Option<&'static crate::model::OutputSpec> {
+    CRASH_OUTPUTS
+        .iter()
+        .chain(RIDE_OUTPUTS)
+        .find(|o| o.name == name)
 }
 
 /// The parameters as a mutable slice, one f64 per [`CRASH_PARAMS`] entry.
@@ -852,20 +1076,25 @@ fn as_number(v: &toml::Value) -> Option<f64> {
     }
 }
 
-fn lookup_param(source: &str, field: &str, name: &str) -> Result<&'static ParamSpec> {
-    params::crash_spec(name).ok_or_else(|| {
+fn lookup_param(model: Model, source: &str, field: &str, name: &str) -> Result<&'static ParamSpec> {
+    model.spec(name).ok_or_else(|| {
+        let cmd = match model {
+            Model::Crash => "chairsim params",
+            Model::Ride => "chairsim params --model ride",
+        };
         Error::input(
             source,
             field,
             format!(
-                "unknown parameter `{name}` (see `chairsim params`){}",
-                did_you_mean(name, params::crash_param_specs().map(|s| s.name))
+                "unknown {} parameter `{name}` (see `{cmd}`){}",
+                model.name(),
+                did_you_mean(name, model.param_names().into_iter())
             ),
         )
     })
 }
 
-fn check_real(source: &str, field: &str, spec: &ParamSpec, v: f64) -> Result<f64> {
+fn check_real(model: Model, source: &str, field: &str, spec: &ParamSpec, v: f64) -> Result<f64> {
     if !v.is_finite() {
         return Err(Error::input(
             source,
@@ -888,7 +1117,8 @@ fn check_real(source: &str, field: &str, spec: &ParamSpec, v: f64) -> Result<f64
             ),
         ));
     }
-    if spec.name == "dt_ms" {
+    // Only the crash model bins the head acceleration.
+    if model == Model::Crash && spec.name == "dt_ms" {
         check_dt(source, field, v)?;
     }
     Ok(v)
@@ -1014,25 +1244,26 @@ impl Cx<'_> {
         }
         validate_name(self.source, "study.name", &study.name)?;
 
+        let model = study.model;
         let mut fixed_names: Vec<&'static str> = Vec::new();
         for (key, value) in raw.fixed.unwrap_or_default().0 {
             let field = format!("fixed.{key}");
-            let spec = lookup_param(self.source, &field, &key)?;
-            let v = self.fixed_value(&field, spec, &value)?;
+            let spec = lookup_param(model, self.source, &field, &key)?;
+            let v = self.fixed_value(model, &field, spec, &value)?;
             study.set_value(spec, v);
             fixed_names.push(spec.name);
         }
 
         for (key, value) in raw.vary.unwrap_or_default().0 {
             let field = format!("vary.{key}");
-            let spec = lookup_param(self.source, &field, &key)?;
+            let spec = lookup_param(model, self.source, &field, &key)?;
             if fixed_names.contains(&spec.name) {
                 return Err(self.err(
                     field,
                     format!("`{key}` is in both [fixed] and [vary]; keep one"),
                 ));
             }
-            let varied = self.varied(&field, spec, &value)?;
+            let varied = self.varied(model, &field, spec, &value)?;
             study.varied.push(varied);
         }
         study.finish(self.source, true)?;
@@ -1051,10 +1282,8 @@ impl Cx<'_> {
             match m {
                 "crash" => study.model = Model::Crash,
                 "ride" => {
-                    return Err(self.err(
-                        "study.model",
-                        "model \"ride\" is not yet implemented; use \"crash\"",
-                    ));
+                    study.model = Model::Ride;
+                    study.outputs = (0..RIDE_OUTPUTS.len()).collect();
                 }
                 other => {
                     return Err(self.err(
@@ -1140,7 +1369,8 @@ impl Cx<'_> {
             };
         }
         if let Some(v) = &s.outputs {
-            let all = CRASH_OUTPUTS.iter().map(|o| o.name);
+            let registry = study.model.outputs();
+            let all = registry.iter().map(|o| o.name);
             let Some(items) = v.as_array() else {
                 return Err(self.err(
                     "study.outputs",
@@ -1157,7 +1387,7 @@ impl Cx<'_> {
             for (i, item) in items.iter().enumerate() {
                 let field = format!("study.outputs[{i}]");
                 let name = self.string(&field, item, "an output name")?;
-                let Some(index) = CRASH_OUTPUTS.iter().position(|o| o.name == name) else {
+                let Some(index) = registry.iter().position(|o| o.name == name) else {
                     return Err(self.err(
                         field,
                         format!(
@@ -1264,20 +1494,23 @@ impl Cx<'_> {
         if !study.is_ranking() {
             return Ok(());
         }
+        let registry = study.model.outputs();
         let rankable = || {
-            CRASH_OUTPUTS
+            registry
                 .iter()
                 .filter(|o| !matches!(o.kind, OutputKind::Label(_)))
                 .map(|o| o.name)
         };
         study.rank_outputs = match &s.rank_outputs {
-            None => DEFAULT_RANK_OUTPUTS
+            None => study
+                .model
+                .default_rank_outputs()
                 .iter()
                 .map(|n| {
-                    CRASH_OUTPUTS
+                    registry
                         .iter()
                         .position(|o| o.name == *n)
-                        .expect("default rank outputs are crash outputs")
+                        .expect("default rank outputs are the model's outputs")
                 })
                 .collect(),
             Some(v) => {
@@ -1294,10 +1527,10 @@ impl Cx<'_> {
                 for (i, item) in items.iter().enumerate() {
                     let field = format!("study.rank_outputs[{i}]");
                     let name = self.string(&field, item, "an output name")?;
-                    let index = CRASH_OUTPUTS
+                    let index = registry
                         .iter()
                         .position(|o| o.name == name)
-                        .filter(|&o| !matches!(CRASH_OUTPUTS[o].kind, OutputKind::Label(_)));
+                        .filter(|&o| !matches!(registry[o].kind, OutputKind::Label(_)));
                     let Some(index) = index else {
                         return Err(self.err(
                             field,
@@ -1319,10 +1552,22 @@ impl Cx<'_> {
         Ok(())
     }
 
-    fn fixed_value(&self, field: &str, spec: &ParamSpec, v: &toml::Value) -> Result<ParamValue> {
+    fn fixed_value(
+        &self,
+        model: Model,
+        field: &str,
+        spec: &ParamSpec,
+        v: &toml::Value,
+    ) -> Result<ParamValue> {
         match spec.kind {
             Kind::Real => match as_number(v) {
-                Some(x) => Ok(ParamValue::Number(check_real(self.source, field, spec, x)?)),
+                Some(x) => Ok(ParamValue::Number(check_real(
+                    model,
+                    self.source,
+                    field,
+                    spec,
+                    x,
+                )?)),
                 None => Err(self.err(
                     field,
                     format!(
@@ -1361,7 +1606,13 @@ impl Cx<'_> {
         }
     }
 
-    fn varied(&self, field: &str, spec: &'static ParamSpec, v: &toml::Value) -> Result<Varied> {
+    fn varied(
+        &self,
+        model: Model,
+        field: &str,
+        spec: &'static ParamSpec,
+        v: &toml::Value,
+    ) -> Result<Varied> {
         if spec.kind == Kind::Path {
             return Err(self.err(
                 field,
@@ -1455,13 +1706,15 @@ impl Cx<'_> {
             }
         }
         let written = serde_json::to_value(v).unwrap_or(serde_json::Value::Null);
-        let index = CRASH_PARAMS
+        let index = model
+            .params()
             .iter()
             .position(|s| s.name == spec.name)
-            .expect("non-path parameters are in CRASH_PARAMS");
+            .expect("non-path parameters are in the model's registry");
         Ok(Varied {
             name: spec.name,
             field: index,
+            spec,
             dist: d,
             codes,
             clamp,
@@ -1874,6 +2127,105 @@ pub fn load_table(path: &Path, header: [&str; 2]) -> Result<(Vec<f64>, Vec<f64>)
     Ok((xs, ys))
 }
 
+/// Reads a `profile_file` road: header `x_m,left_z_m,right_z_m`, x from 0
+/// and non-decreasing (a repeated x is a vertical face), at least two rows;
+/// heights in m.
+pub fn load_road(path: &Path) -> Result<RideTables<f64>> {
+    const HEADER: [&str; 3] = ["x_m", "left_z_m", "right_z_m"];
+    let file_name = path.display().to_string();
+    let file = std::fs::File::open(path).map_err(|e| Error::io("cannot read", path, e))?;
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(true)
+        .trim(csv::Trim::All)
+        .from_reader(std::io::BufReader::new(file));
+    let csv_err = |e: csv::Error| Error::Csv {
+        path: path.to_path_buf(),
+        source: e,
+    };
+    let found: Vec<String> = reader
+        .headers()
+        .map_err(csv_err)?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    if found != HEADER {
+        return Err(Error::input(
+            &file_name,
+            "header",
+            format!(
+                "line 1: expected the header `{}`, found `{}`",
+                HEADER.join(","),
+                found.join(",")
+            ),
+        ));
+    }
+    let (mut left, mut right) = (Vec::new(), Vec::new());
+    for record in reader.records() {
+        let record = record.map_err(csv_err)?;
+        let line = record.position().map_or(0, |p| p.line());
+        if record.len() != 3 {
+            return Err(Error::input(
+                &file_name,
+                "x_m",
+                format!(
+                    "line {line}: expected 3 columns ({}), found {}",
+                    HEADER.join(","),
+                    record.len()
+                ),
+            ));
+        }
+        let mut row = [0.0; 3];
+        for (col, text) in record.iter().enumerate() {
+            let value = text.parse::<f64>().ok().filter(|v| v.is_finite());
+            row[col] = value.ok_or_else(|| {
+                Error::input(
+                    &file_name,
+                    HEADER[col],
+                    format!(
+                        "line {line}, column {}: expected a finite number, found `{text}`",
+                        col + 1
+                    ),
+                )
+            })?;
+        }
+        let [x, zl, zr] = row;
+        match left.last() {
+            None if x != 0.0 => {
+                return Err(Error::input(
+                    &file_name,
+                    "x_m",
+                    format!("line {line}, column 1: the first x_m must be 0, found {x}"),
+                ));
+            }
+            Some(&(prev, _)) if x < prev => {
+                return Err(Error::input(
+                    &file_name,
+                    "x_m",
+                    format!(
+                        "line {line}, column 1: x_m must not decrease (a repeated x_m is a vertical face), found {x} after {prev}"
+                    ),
+                ));
+            }
+            _ => {}
+        }
+        left.push((x, zl));
+        right.push((x, zr));
+    }
+    if left.len() < 2 {
+        return Err(Error::input(
+            &file_name,
+            "x_m",
+            format!(
+                "needs at least two data rows after the header `{}`",
+                HEADER.join(",")
+            ),
+        ));
+    }
+    RideTables::from_tracks(&left, &right)
+        .map_err(|e| Error::input(&file_name, "x_m", e.to_string()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -2241,14 +2593,134 @@ mod tests {
     }
 
     #[test]
+    fn ride_studies_use_the_ride_registries() {
+        let s = parse(
+            "[study]\nmodel = \"ride\"\nsamples = 8\n[fixed]\ndt_ms = 0.3\n[vary]\nspeed_mps = { dist = \"uniform\", min = 0.2, max = 0.4 }\nprofile = { dist = \"choice\", values = [\"ditch\", \"step\"] }\n",
+        )
+        .unwrap();
+        assert_eq!(s.model, Model::Ride);
+        assert_eq!(s.outputs.len(), RIDE_OUTPUTS.len());
+        // Fields index the ride registry.
+        assert_eq!(RIDE_PARAMS[s.varied[0].field].name, "speed_mps");
+        assert_eq!(RIDE_PARAMS[s.varied[1].field].name, "profile");
+        // dt_ms = 0.3 is fine for the ride model (no head-injury bins).
+        assert_eq!(s.ride_base.dt_ms, 0.3);
+        assert_eq!(s.base, CrashParams::defaults());
+        let (p, clamped) = s.ride_scenario_at(&[0.5, 0.9]);
+        assert_eq!(clamped, 0);
+        assert!((p.speed_mps - 0.3).abs() < 1e-12);
+        assert_eq!(p.profile, 1.0);
+        assert_eq!(p.dt_ms, 0.3);
+        let nominal = s.ride_nominal();
+        assert!((nominal.speed_mps - 0.3).abs() < 1e-12);
+        // A crash parameter is not a ride parameter, and the message says
+        // where to look.
+        let m = input_message(parse("[study]\nmodel = \"ride\"\n[fixed]\nmu_seat = 0.3\n"));
+        assert!(
+            m.contains("fixed.mu_seat") && m.contains("params --model ride"),
+            "{m}"
+        );
+        let m = input_message(parse("[study]\nmodel = \"ride\"\n[fixed]\nspeed_mps = 9\n"));
+        assert!(
+            m.contains("fixed.speed_mps") && m.contains("0.02 to 3"),
+            "{m}"
+        );
+        // Ride outputs, and ride rank outputs by default.
+        let m = input_message(parse(
+            "[study]\nmodel = \"ride\"\noutputs = [\"head_excursion_m\"]\n",
+        ));
+        assert!(
+            m.contains("study.outputs[0]") && m.contains("head_av"),
+            "{m}"
+        );
+        let s = parse(
+            "[study]\nmodel = \"ride\"\nsampler = \"saltelli\"\nsamples = 4\n[vary]\nspeed_mps = { dist = \"uniform\", min = 0.2, max = 0.4 }\n",
+        )
+        .unwrap();
+        let names: Vec<_> = s
+            .rank_outputs
+            .iter()
+            .map(|&o| RIDE_OUTPUTS[o].name)
+            .collect();
+        assert_eq!(names, DEFAULT_RIDE_RANK_OUTPUTS);
+        // The road file: needed by profile = "file", read only then.
+        let m = input_message(parse(
+            "[study]\nmodel = \"ride\"\n[fixed]\nprofile = \"file\"\n",
+        ));
+        assert!(
+            m.contains("fixed.profile") && m.contains("profile_file"),
+            "{m}"
+        );
+        // The step guard sees the slowest speed on the longest road.
+        let m = input_message(parse(
+            "[study]\nmodel = \"ride\"\n[fixed]\ndt_ms = 0.02\nspeed_mps = 0.02\nditch_run_in_m = 50\nditch_run_out_m = 50\n",
+        ));
+        assert!(
+            m.contains("fixed.duration_s") && m.contains("integration steps"),
+            "{m}"
+        );
+    }
+
+    #[test]
+    fn road_files_are_read_and_checked() {
+        let dir = tempfile::tempdir().unwrap();
+        let good = dir.path().join("road.csv");
+        std::fs::write(
+            &good,
+            "x_m,left_z_m,right_z_m\n0,0,0\n1,0,0\n1,0.02,0\n2,0.02,0\n",
+        )
+        .unwrap();
+        let text = format!(
+            "[study]\nmodel = \"ride\"\n[fixed]\nprofile = \"file\"\nprofile_file = \"{}\"\n",
+            good.display()
+        );
+        let s = parse(&text).unwrap();
+        assert_eq!(s.ride_tables.left_x_m, [0.0, 1.0, 1.0, 2.0]);
+        assert_eq!(s.ride_tables.left_z_m, [0.0, 0.0, 0.02, 0.02]);
+        assert_eq!(s.ride_tables.right_z_m, [0.0; 4]);
+        assert_eq!(s.base_json()["profile_file"], good.display().to_string());
+        for (body, field, what) in [
+            (
+                "x,left_z_m,right_z_m\n0,0,0\n1,0,0\n",
+                "header",
+                "expected the header",
+            ),
+            (
+                "x_m,left_z_m,right_z_m\n0.5,0,0\n1,0,0\n",
+                "x_m",
+                "must be 0",
+            ),
+            (
+                "x_m,left_z_m,right_z_m\n0,0,0\n2,0,0\n1,0,0\n",
+                "x_m",
+                "must not decrease",
+            ),
+            (
+                "x_m,left_z_m,right_z_m\n0,0,0\n1,nan,0\n",
+                "left_z_m",
+                "finite number",
+            ),
+            ("x_m,left_z_m,right_z_m\n0,0,0\n", "x_m", "at least two"),
+        ] {
+            let bad = dir.path().join("bad.csv");
+            std::fs::write(&bad, body).unwrap();
+            let m = match load_road(&bad) {
+                Err(e @ Error::Input { .. }) => e.to_string(),
+                other => panic!("expected an input error, got {other:?}"),
+            };
+            assert!(m.contains(field) && m.contains(what), "{m}");
+        }
+    }
+
+    #[test]
     fn study_section_is_checked() {
         let m = input_message(parse("[study]\nsampler = \"sobel\"\n"));
         assert!(
             m.contains("did you mean `sobol`") && m.contains("\"lhs\""),
             "{m}"
         );
-        let m = input_message(parse("[study]\nmodel = \"ride\"\n"));
-        assert!(m.contains("not yet implemented"), "{m}");
+        let m = input_message(parse("[study]\nmodel = \"rid\"\n"));
+        assert!(m.contains("did you mean `ride`"), "{m}");
         let m = input_message(parse("[study]\noutputs = [\"head_excurs\"]\n"));
         assert!(m.contains("did you mean `head_excursion_m`"), "{m}");
         let m = input_message(parse("[study]\nsamples = 0\n"));

@@ -78,11 +78,14 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
-use crate::engine::{Precision, scenario_steps};
+use crate::engine::{
+    Backend, Engine, PointScratch, Precision, Row, RunTables, Totals, is_gpu_failure,
+    simulate_points,
+};
 use crate::error::{Error, Result};
-use crate::model::{self, CRASH_OUTPUTS, OutputKind, OutputSpec, Tables};
+use crate::gpu::CrashKernel;
+use crate::model::{OutputKind, OutputSpec};
 use crate::output::AtomicFile;
-use crate::params::{CRASH_PARAMS, CrashParams};
 use crate::real::Real;
 use crate::sensitivity::design::{MorrisDesign, SaltelliDesign, replicate_seed};
 use crate::sensitivity::morris::morris_indices;
@@ -90,7 +93,9 @@ use crate::sensitivity::samples::{self, Exclusions};
 use crate::sensitivity::sobol::{self, CiChoice, SaltelliOutputs, SobolOptions};
 use crate::sensitivity::{AnalysisError, Factor, Interval, Space, regression};
 use crate::stats::StudySummary;
-use crate::study::{ClampMask, DEFAULT_RANK_OUTPUTS, Design, Study, TARGET_N_START, param_text};
+use crate::study::{
+    DEFAULT_RANK_OUTPUTS, DEFAULT_RIDE_RANK_OUTPUTS, Design, Study, TARGET_N_START, param_text,
+};
 
 /// Scenarios per chunk: the unit of parallel work and of progress reports
 /// (as the engine's [`crate::engine::CHUNK`]).
@@ -347,6 +352,7 @@ impl RunInfo {
             Some(d) => d.rank_outputs.clone(),
             None => DEFAULT_RANK_OUTPUTS
                 .iter()
+                .chain(DEFAULT_RIDE_RANK_OUTPUTS)
                 .filter(|n| self.outputs.iter().any(|o| o == *n))
                 .map(|n| n.to_string())
                 .collect(),
@@ -533,9 +539,7 @@ pub fn compute_ranking(
                 ),
             ));
         }
-        let rankable = CRASH_OUTPUTS
-            .iter()
-            .find(|s| s.name == o)
+        let rankable = crate::study::output_spec_named(o)
             .is_none_or(|s| !matches!(s.kind, OutputKind::Label(_)));
         if !rankable {
             return Err(Error::input(
@@ -816,8 +820,9 @@ pub fn rank_dir(
             "command line",
             "--output",
             format!(
-                "the run has none of the default outputs ({}); name one with --output; its columns are {}",
+                "the run has none of the default outputs ({}, {}); name one with --output; its columns are {}",
                 DEFAULT_RANK_OUTPUTS.join(", "),
+                DEFAULT_RIDE_RANK_OUTPUTS.join(", "),
                 info.outputs.join(", ")
             ),
         ));
@@ -875,6 +880,8 @@ pub struct RunOptions {
     pub precision: Precision,
     /// Worker threads; `None`: one per core.
     pub threads: Option<usize>,
+    /// Which engine simulates the scenarios.
+    pub backend: Backend,
 }
 
 /// The stopping rule's course.
@@ -912,89 +919,9 @@ pub struct RunResult {
     pub report_path: PathBuf,
 }
 
-/// One simulated scenario.
-struct Row {
-    params: CrashParams<f64>,
-    clamped: ClampMask,
-    outputs: [f64; CRASH_OUTPUTS.len()],
-}
-
-/// Per-task scratch: the unit point and a base row's A and B.
-struct Scratch {
-    u: Vec<f64>,
-    ab: Vec<f64>,
-}
-
-/// Simulates `count` scenarios whose unit points `point(j, scratch)` puts
-/// in `scratch.u`, in parallel, returned in `j` order.
-fn simulate_chunk<T: Real>(
-    study: &Study,
-    tables: &Tables<T>,
-    pool: &rayon::ThreadPool,
-    count: usize,
-    point: &(dyn Fn(usize, &mut Scratch) + Sync),
-) -> Vec<Row> {
-    let k = study.dims();
-    pool.install(|| {
-        (0..count)
-            .into_par_iter()
-            .map_init(
-                || Scratch {
-                    u: vec![0.0; k],
-                    ab: vec![0.0; 2 * k],
-                },
-                |s, j| {
-                    point(j, s);
-                    let (params, clamped) = study.scenario_at(&s.u);
-                    let outcome = model::simulate::<T>(&params.cast(), tables);
-                    Row {
-                        params,
-                        clamped,
-                        outputs: outcome.values(),
-                    }
-                },
-            )
-            .collect()
-    })
-}
-
-/// What the run accumulates over the scenarios, in design order.
-struct Totals {
-    summary: StudySummary,
-    steps: u64,
-    clamped: Vec<u64>,
-    done: u64,
-}
-
-impl Totals {
-    fn new(k: usize) -> Self {
-        Totals {
-            summary: StudySummary::new(),
-            steps: 0,
-            clamped: vec![0; k],
-            done: 0,
-        }
-    }
-
-    fn absorb(&mut self, rows: &[Row]) {
-        let mut chunk = StudySummary::new();
-        for row in rows {
-            chunk.push(&row.outputs);
-            self.steps += scenario_steps(&row.params);
-            let mut mask = row.clamped;
-            while mask != 0 {
-                self.clamped[mask.trailing_zeros() as usize] += 1;
-                mask &= mask - 1;
-            }
-        }
-        self.summary.merge(&chunk);
-        self.done += rows.len() as u64;
-    }
-}
-
 /// How the scenario file's rows are written.
 struct Columns {
-    /// Output indices into [`CRASH_OUTPUTS`] in column order.
+    /// Output indices into the model's outputs in column order.
     outputs: Vec<usize>,
     f32_out: bool,
 }
@@ -1003,7 +930,7 @@ impl Columns {
     fn header(&self, lead: &[&str], study: &Study) -> String {
         let mut h: Vec<&str> = lead.to_vec();
         h.extend(study.varied.iter().map(|v| v.name));
-        h.extend(self.outputs.iter().map(|&o| CRASH_OUTPUTS[o].name));
+        h.extend(self.outputs.iter().map(|&o| study.output_specs()[o].name));
         h.join(",") + "\n"
     }
 
@@ -1014,16 +941,15 @@ impl Columns {
             line.push_str(l);
             line.push(',');
         }
-        let inputs: &[f64] = bytemuck::cast_slice(std::slice::from_ref(&row.params));
-        for (i, v) in study.varied.iter().enumerate() {
+        for (i, (v, &x)) in study.varied.iter().zip(&row.inputs).enumerate() {
             if i > 0 {
                 line.push(',');
             }
-            line.push_str(&param_text(&CRASH_PARAMS[v.field], inputs[v.field]));
+            line.push_str(&param_text(v.spec(), x));
         }
         for &o in &self.outputs {
             line.push(',');
-            write_output(line, &CRASH_OUTPUTS[o], row.outputs[o], self.f32_out);
+            write_output(line, &study.output_specs()[o], row.outputs[o], self.f32_out);
         }
         line.push('\n');
     }
@@ -1056,12 +982,12 @@ fn write_output(line: &mut String, spec: &OutputSpec, v: f64, f32_out: bool) {
 }
 
 /// The column index of the `status` output and its `ok` code.
-fn status_ok() -> (usize, f64) {
-    let i = CRASH_OUTPUTS
+fn status_ok(registry: &[OutputSpec]) -> (usize, f64) {
+    let i = registry
         .iter()
         .position(|o| o.name == "status")
-        .expect("the crash registry has a status");
-    let OutputKind::Label(labels) = CRASH_OUTPUTS[i].kind else {
+        .expect("every output registry has a status");
+    let OutputKind::Label(labels) = registry[i].kind else {
         unreachable!("status is a label")
     };
     (
@@ -1111,10 +1037,20 @@ pub fn run_ranking(
     let out = &opts.out_dir;
     let created = !out.exists();
     std::fs::create_dir_all(out).map_err(|e| Error::io("cannot create directory", out, e))?;
-    let result = match opts.precision {
-        Precision::F64 => run_into::<f64>(study, opts, progress),
-        Precision::F32 => run_into::<f32>(study, opts, progress),
+    let run_on = |engine: &Engine| match opts.precision {
+        Precision::F64 => run_into::<f64>(study, opts, None, engine, progress),
+        Precision::F32 => run_into::<f32>(study, opts, engine.gpu.as_ref(), engine, progress),
     };
+    let result = Engine::for_study(study, opts.backend, opts.precision).and_then(|engine| {
+        match run_on(&engine) {
+            // As for ordinary runs: `auto` reruns on the CPU after a GPU
+            // failure (from the start: the files are not in place yet).
+            Err(e) if opts.backend == Backend::Auto && is_gpu_failure(&e) => {
+                run_on(&Engine::cpu_after(&e))
+            }
+            r => r,
+        }
+    });
     if result.is_err() && created {
         // Only succeeds if the directory is still empty.
         let _ = std::fs::remove_dir(out);
@@ -1125,6 +1061,8 @@ pub fn run_ranking(
 fn run_into<T: Real>(
     study: &Study,
     opts: &RunOptions,
+    gpu: Option<&CrashKernel>,
+    engine: &Engine,
     progress: &dyn Fn(u64, u64),
 ) -> Result<RunResult> {
     let t_start = Instant::now();
@@ -1140,10 +1078,10 @@ fn run_into<T: Real>(
     }
     let pool = b.build()?;
     let threads = pool.current_num_threads();
-    let tables: Tables<T> = study.tables.cast();
+    let tables = RunTables::<T>::of(study);
     let k = study.dims();
     let members: Vec<Vec<usize>> = (0..k).map(|i| vec![i]).collect();
-    let (status_col, ok_code) = status_ok();
+    let (status_col, ok_code) = status_ok(study.output_specs());
     let mut out_cols = study.outputs.clone();
     for &o in study.rank_outputs.iter().chain([&status_col]) {
         if !out_cols.contains(&o) {
@@ -1156,7 +1094,7 @@ fn run_into<T: Real>(
     };
     let dir = &opts.out_dir;
     let csv_path = dir.join("scenarios.csv");
-    let mut totals = Totals::new(k);
+    let mut totals = Totals::new(study);
     let mut target = None;
     let t0 = Instant::now();
     let scenarios_tmp = named_temp(dir, "scenarios.csv")?;
@@ -1219,12 +1157,12 @@ fn run_into<T: Real>(
                     while b0 < n {
                         let b1 = (b0 + per_chunk).min(n);
                         let count = ((b1 - b0) as usize) * rpb;
-                        let point = |j: usize, s: &mut Scratch| {
+                        let point = |j: usize, s: &mut PointScratch| {
                             let base = b0 + (j / rpb) as u64;
                             d.base_point(base, &mut s.ab);
                             d.block_point(&s.ab, blocks[j % rpb], &mut s.u);
                         };
-                        let rows = simulate_chunk(study, &tables, &pool, count, &point);
+                        let rows = simulate_points(study, &tables, &pool, gpu, count, &point)?;
                         for (i, base_rows) in rows.chunks(rpb).enumerate() {
                             let base = b0 + i as u64;
                             let base_text = base.to_string();
@@ -1246,7 +1184,7 @@ fn run_into<T: Real>(
                                 }
                             }
                         }
-                        totals.absorb(&rows);
+                        totals.absorb(study, &rows);
                         progress(totals.done, most);
                         b0 = b1;
                     }
@@ -1312,10 +1250,10 @@ fn run_into<T: Real>(
             while first < r {
                 let t1 = (first + per_chunk).min(r);
                 let count = (t1 - first) * steps;
-                let point = |j: usize, s: &mut Scratch| {
+                let point = |j: usize, s: &mut PointScratch| {
                     d.point(first + j / steps, j % steps, &mut s.u);
                 };
-                let rows = simulate_chunk(study, &tables, &pool, count, &point);
+                let rows = simulate_points(study, &tables, &pool, gpu, count, &point)?;
                 for (i, traj) in rows.chunks(steps).enumerate() {
                     let t = (first + i).to_string();
                     line.clear();
@@ -1324,7 +1262,7 @@ fn run_into<T: Real>(
                     }
                     w.write_all(line.as_bytes()).map_err(&werr)?;
                 }
-                totals.absorb(&rows);
+                totals.absorb(study, &rows);
                 progress(totals.done, most);
                 first = t1;
             }
@@ -1348,14 +1286,16 @@ fn run_into<T: Real>(
     info.rank_outputs = study
         .rank_outputs
         .iter()
-        .map(|&o| CRASH_OUTPUTS[o].name.to_string())
+        .map(|&o| study.output_specs()[o].name.to_string())
         .collect();
     let scenarios_tmp = w.into_inner().map_err(|e| werr(e.into_error()))?;
     let wall_s = t0.elapsed().as_secs_f64();
 
     // summary.json, then the ranking from the file as `rank` reads it.
     let scenarios = totals.done;
-    let mut summary_json = summary_json(study, &cols, &info, &totals, seed, opts, threads, wall_s);
+    let mut summary_json = summary_json(
+        study, &cols, &info, &totals, seed, opts, engine, threads, wall_s,
+    );
     let summary_path = dir.join("summary.json");
     let run_info = RunInfo::from_json(&summary_path.display().to_string(), &summary_json)?;
     let method = Method::default_for(&info.sampler);
@@ -1451,6 +1391,7 @@ fn summary_json(
     totals: &Totals,
     seed: u64,
     opts: &RunOptions,
+    engine: &Engine,
     threads: usize,
     wall_s: f64,
 ) -> Value {
@@ -1476,7 +1417,7 @@ fn summary_json(
     // The summary of the written outputs (status counts always kept).
     let mut summary = totals.summary.to_json();
     if let Value::Object(m) = &mut summary {
-        for (i, spec) in CRASH_OUTPUTS.iter().enumerate() {
+        for (i, spec) in study.output_specs().iter().enumerate() {
             if spec.name != "status" && !cols.outputs.contains(&i) {
                 m.remove(spec.name);
                 m.remove(&format!("{}_counts", spec.name));
@@ -1491,16 +1432,16 @@ fn summary_json(
         "samples": n,
         "seed": seed,
         "sampler": study.sampler_name(),
-        "outputs": cols.outputs.iter().map(|&o| CRASH_OUTPUTS[o].name).collect::<Vec<_>>(),
+        "outputs": cols.outputs.iter().map(|&o| study.output_specs()[o].name).collect::<Vec<_>>(),
         "varied": varied,
         "fixed": fixed,
         "summary": summary,
         "ranking": info.to_json(),
         "manifest": {
             "chairsim_version": env!("CARGO_PKG_VERSION"),
-            "backend": "cpu",
-            "adapter": Value::Null,
-            "backend_note": "ranking runs use the CPU engine (src/ranking)",
+            "backend": engine.backend(),
+            "adapter": engine.adapter(),
+            "backend_note": engine.note.clone(),
             "precision": opts.precision.name(),
             "threads": threads,
             "chunk_size": CHUNK_SCENARIOS,

@@ -13,7 +13,7 @@
 //! * [`dynamics`]: forces, the semi-implicit Euler step, in-step weighting;
 //! * [`filter`]: the ISO 2631-1 weightings as streaming biquads.
 //!
-//! `simulate::<T>` is the scenario function the engines will call: the same
+//! `simulate::<T>` is the scenario function the engines call: the same
 //! code path for every scenario, a fixed-size state, no allocation in the
 //! step — written to be ported to WGSL like the crash model.
 
@@ -87,8 +87,8 @@ impl<T: Real> RideTables<T> {
 
 impl RideTables<f64> {
     /// Builds the tables from (x, z) points per track, checked: at least two
-    /// points, finite, x non-decreasing. (The CSV reader of `profile_file`
-    /// will feed this.)
+    /// points, finite, x non-decreasing. (The CSV reader of `profile_file`,
+    /// [`crate::study::load_road`], feeds this.)
     pub fn from_tracks(left: &[(f64, f64)], right: &[(f64, f64)]) -> Result<Self, ProfileError> {
         fn check(track: &'static str, pts: &[(f64, f64)]) -> Result<(), ProfileError> {
             if pts.len() < 2 {

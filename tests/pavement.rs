@@ -1,0 +1,348 @@
+//! The ride model (seed 001) in studies: `model = "ride"` through the
+//! engine, the CLI and the ranking designs.
+//!
+//! Roads are shortened (0.3 m run-in and run-out, 0.5 m/s) so a scenario is
+//! about 3000 steps; what the tests hold is the plumbing (the engine runs
+//! exactly the model, files and rankings name the ride outputs), the physics
+//! itself is tests/ride.rs's.
+
+use std::path::Path;
+
+use assert_cmd::Command;
+use assert_cmd::cargo::cargo_bin_cmd;
+use tempfile::TempDir;
+
+use chairsim::engine::{self, Precision, RunOptions};
+use chairsim::ride::{self, RIDE_OUTPUTS, RIDE_TRACE_COLUMNS};
+use chairsim::study::{Model, Study};
+
+/// A short ditch road with the factors of studies/pavement-ditch.toml.
+fn short_ditch(samples: u64, sampler: &str) -> String {
+    format!(
+        r#"
+[study]
+name = "short-ditch"
+model = "ride"
+samples = {samples}
+sampler = "{sampler}"
+seed = 11
+
+[fixed]
+profile = "ditch"
+ditch_run_in_m = 0.3
+ditch_run_out_m = 0.3
+
+[vary]
+speed_mps = {{ dist = "uniform", min = 0.3, max = 0.7 }}
+ditch_width_m = {{ dist = "uniform", min = 0.06, max = 0.14 }}
+cushion_stiffness_n_per_m = {{ dist = "uniform", min = 1e4, max = 3e4 }}
+obstacle_side = {{ dist = "choice", values = ["both", "left"] }}
+"#
+    )
+}
+
+fn sandbox() -> TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("xdg")).unwrap();
+    dir
+}
+
+fn cmd(dir: &Path) -> Command {
+    let mut c = cargo_bin_cmd!("chairsim");
+    c.current_dir(dir)
+        .env("XDG_RUNTIME_DIR", dir.join("xdg"))
+        .env_remove("RAYON_NUM_THREADS");
+    c
+}
+
+fn run(study: &Study, dir: &Path, threads: usize, precision: Precision) -> engine::RunResult {
+    let opts = RunOptions {
+        out_dir: dir.to_path_buf(),
+        threads: Some(threads),
+        precision,
+        ..Default::default()
+    };
+    engine::run_study(study, &opts, &|_| {}).unwrap()
+}
+
+/// Every output of every scenario is what `ride::simulate` gives for the
+/// scenario's parameters, bit for bit (CSV numbers are the shortest text
+/// that reads back exactly), whatever the thread count.
+#[test]
+fn the_engine_runs_the_ride_model_scenario_by_scenario() {
+    let study =
+        Study::from_toml_str(&short_ditch(40, "sobol"), "s.toml", Path::new("."), "s").unwrap();
+    assert_eq!(study.model, Model::Ride);
+    let (a, b) = (sandbox(), sandbox());
+    let ra = run(&study, a.path(), 1, Precision::F64);
+    let rb = run(&study, b.path(), 2, Precision::F64);
+    let csv = std::fs::read_to_string(&ra.scenarios_csv).unwrap();
+    assert_eq!(csv, std::fs::read_to_string(&rb.scenarios_csv).unwrap());
+    assert_eq!(ra.summary_json["summary"], rb.summary_json["summary"]);
+    assert_eq!(ra.summary_json["model"], "ride");
+
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let expected: Vec<&str> = ["index"]
+        .into_iter()
+        .chain(study.varied.iter().map(|v| v.name))
+        .chain(RIDE_OUTPUTS.iter().map(|o| o.name))
+        .collect();
+    assert_eq!(header, expected);
+
+    let points = study.point_set().unwrap();
+    let mut u = vec![0.0; study.dims()];
+    let mut steps = 0u64;
+    for (i, line) in lines.enumerate() {
+        let cells: Vec<&str> = line.split(',').collect();
+        points.point(i as u64, &mut u);
+        let (p, _) = study.ride_scenario_at(&u);
+        assert_eq!(cells[1], p.speed_mps.to_string());
+        assert_eq!(
+            cells[4],
+            if p.obstacle_side == 0.0 {
+                "both"
+            } else {
+                "left"
+            }
+        );
+        let values = ride::simulate::<f64>(&p, &study.ride_tables).values();
+        for (k, (spec, v)) in RIDE_OUTPUTS.iter().zip(values).enumerate() {
+            let text = cells[1 + study.dims() + k];
+            let want = chairsim::engine::output_json(spec, v);
+            let got = match want {
+                serde_json::Value::Number(_) => {
+                    serde_json::Value::from(text.parse::<f64>().unwrap())
+                }
+                serde_json::Value::Bool(_) => serde_json::Value::Bool(text == "true"),
+                _ => serde_json::Value::String(text.to_string()),
+            };
+            assert_eq!(got, want, "scenario {i}, {}", spec.name);
+        }
+        steps += ride::RideSetup::new(&p, &study.ride_tables).steps as u64;
+    }
+    assert_eq!(ra.scenario_steps, steps);
+    // A one-sided ditch rolls the chair, a full-width one does not.
+    let summary = &ra.summary_json["summary"];
+    assert_eq!(summary["status_counts"]["ok"], 40);
+    assert!(summary["roll_max_deg"]["max"].as_f64().unwrap() > 0.05);
+}
+
+/// The f32 engine stays within single-precision noise of f64 on the
+/// weighted accelerations.
+#[test]
+fn f32_runs_match_f64_runs() {
+    let study =
+        Study::from_toml_str(&short_ditch(16, "lhs"), "s.toml", Path::new("."), "s").unwrap();
+    let (a, b) = (sandbox(), sandbox());
+    let r64 = run(&study, a.path(), 2, Precision::F64);
+    let r32 = run(&study, b.path(), 2, Precision::F32);
+    let read = |p: &Path| -> Vec<Vec<String>> {
+        std::fs::read_to_string(p)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(str::to_string).collect())
+            .collect()
+    };
+    let (x, y) = (read(&r64.scenarios_csv), read(&r32.scenarios_csv));
+    let col = 1
+        + study.dims()
+        + RIDE_OUTPUTS
+            .iter()
+            .position(|o| o.name == "head_av")
+            .unwrap();
+    let mut worst = 0.0f64;
+    for (a, b) in x.iter().zip(&y) {
+        let (a, b): (f64, f64) = (a[col].parse().unwrap(), b[col].parse().unwrap());
+        worst = worst.max((a - b).abs() / a.abs().max(1e-3));
+    }
+    println!("head_av f32 vs f64: worst relative difference {worst:.2e}");
+    assert!(worst < 1e-3, "{worst}");
+}
+
+#[test]
+fn cli_runs_simulates_and_ranks_ride_studies() {
+    let dir = sandbox();
+    let d = dir.path();
+    std::fs::write(d.join("s.toml"), short_ditch(24, "sobol")).unwrap();
+    let out = cmd(d)
+        .args(["run", "s.toml", "--out", "mc"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("head_av") && stderr.contains("P(lift_off)"),
+        "{stderr}"
+    );
+    assert!(d.join("mc/scenarios.csv").is_file() && d.join("mc/report.html").is_file());
+
+    // `rank` on a Monte Carlo ride run ranks head and chest a_v by default.
+    let out = cmd(d)
+        .args(["rank", "mc", "--method", "prcc"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let ranking = std::fs::read_to_string(d.join("mc/ranking.csv")).unwrap();
+    assert!(ranking.contains(",head_av,PRCC,") && ranking.contains(",chest_av,PRCC,"));
+
+    // The nominal scenario with its time history.
+    let out = cmd(d)
+        .args(["simulate", "s.toml", "--trace", "t.csv", "--plot", "t.svg"])
+        .args(["--trace-every", "20"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let study = Study::from_toml_str(&short_ditch(24, "sobol"), "s", Path::new("."), "s").unwrap();
+    let nominal = ride::simulate::<f64>(&study.ride_nominal(), &study.ride_tables);
+    assert_eq!(json["head_av"].as_f64().unwrap(), nominal.head_av);
+    assert_eq!(json["status"], "ok");
+    let trace = std::fs::read_to_string(d.join("t.csv")).unwrap();
+    assert_eq!(trace.lines().next().unwrap(), RIDE_TRACE_COLUMNS.join(","));
+    assert!(trace.lines().count() > 50);
+    assert!(
+        std::fs::read_to_string(d.join("t.svg"))
+            .unwrap()
+            .contains("<svg")
+    );
+
+    // Without a study: the ride defaults (seed 001's ditch).
+    let out = cmd(d)
+        .args(["simulate", "--model", "ride"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let defaults = ride::simulate::<f64>(&ride::RideParams::defaults(), &Default::default());
+    assert_eq!(json["chest_av"].as_f64().unwrap(), defaults.chest_av);
+
+    // A crash parameter in a ride study: exit 2, nothing written.
+    let out = cmd(d)
+        .args(["simulate", "s.toml", "--set", "mu_seat=0.3"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("params --model ride"));
+}
+
+/// A Saltelli design of the ride model: the ranking has every factor for
+/// each default rank output, and on this road speed and ditch width (how
+/// far the wheels drop) decide head a_v, far ahead of the cushion.
+#[test]
+fn saltelli_ride_studies_rank_by_head_av() {
+    let dir = sandbox();
+    let d = dir.path();
+    let text = short_ditch(32, "saltelli").replace("seed = 11", "seed = 11\nreplicates = 4");
+    std::fs::write(d.join("s.toml"), text).unwrap();
+    let out = cmd(d)
+        .args(["run", "s.toml", "--out", "rk"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let ranking = std::fs::read_to_string(d.join("rk/ranking.csv")).unwrap();
+    let st = |factor: &str| -> f64 {
+        ranking
+            .lines()
+            .find(|l| l.starts_with(&format!("{factor},head_av,ST,")))
+            .unwrap_or_else(|| panic!("{factor} in\n{ranking}"))
+            .split(',')
+            .nth(3)
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    for output in ["head_av", "chest_av"] {
+        assert_eq!(
+            ranking
+                .lines()
+                .filter(|l| l.contains(&format!(",{output},ST,")))
+                .count(),
+            4,
+            "{ranking}"
+        );
+    }
+    let (speed, width, cushion) = (
+        st("speed_mps"),
+        st("ditch_width_m"),
+        st("cushion_stiffness_n_per_m"),
+    );
+    assert!(speed > 0.1 && width > 0.1, "{ranking}");
+    assert!(cushion < speed.min(width) / 2.0, "{ranking}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("rk/summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["model"], "ride");
+    assert_eq!(summary["manifest"]["backend"], "cpu");
+    assert!(
+        std::fs::read_to_string(d.join("rk/report.html"))
+            .unwrap()
+            .contains("head_av")
+    );
+}
+
+/// The reference pavement studies parse, vary what the issue lists and use
+/// seed 001's nominal obstacle at their medians.
+#[test]
+fn pavement_studies_are_valid() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies");
+    for (file, obstacle, nominal_m) in [
+        ("pavement-ditch.toml", "ditch_depth_m", 0.05),
+        ("pavement-step.toml", "step_height_m", 0.04),
+        ("pavement-ranking.toml", "ditch_depth_m", 0.05),
+    ] {
+        let study = Study::from_file(&root.join(file)).unwrap();
+        assert_eq!(study.model, Model::Ride, "{file}");
+        let names: Vec<&str> = study.varied.iter().map(|v| v.name).collect();
+        for n in [
+            "speed_mps",
+            obstacle,
+            "rear_tyre_stiffness_n_per_m",
+            "castor_tyre_stiffness_n_per_m",
+            "cushion_stiffness_n_per_m",
+            "occupant_mass_kg",
+            "seat_x_m",
+        ] {
+            assert!(names.contains(&n), "{file} varies {n}");
+        }
+        let p = study.ride_nominal();
+        assert!((p.speed_mps - 0.28).abs() < 1e-9, "{file}");
+        assert!(
+            (p.get(obstacle).unwrap() - nominal_m).abs() < 1e-9,
+            "{file}"
+        );
+        assert!((p.occupant_mass_kg - 59.555).abs() < 1e-9, "{file}");
+    }
+}
+
+#[test]
+fn the_gpu_backend_is_refused_for_ride_studies_until_it_runs_them() {
+    let dir = sandbox();
+    let d = dir.path();
+    std::fs::write(d.join("s.toml"), short_ditch(4, "sobol")).unwrap();
+    let out = cmd(d)
+        .args([
+            "run",
+            "s.toml",
+            "--out",
+            "g",
+            "--backend",
+            "gpu",
+            "--precision",
+            "f32",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--backend"));
+    assert!(!d.join("g").exists());
+}
