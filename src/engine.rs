@@ -26,7 +26,7 @@ use rayon::prelude::*;
 use serde_json::{Value, json};
 
 use crate::error::{Error, Result};
-use crate::gpu::{CrashKernel, Gpu, GpuError};
+use crate::gpu::{CrashKernel, Gpu};
 use crate::model::{self, CRASH_OUTPUTS, OutputKind, OutputSpec, Tables};
 use crate::output::AtomicFile;
 use crate::params::{CRASH_PARAMS, CrashParams, Kind};
@@ -99,23 +99,6 @@ impl Backend {
 /// to fill a large GPU. Summaries and rows are still handled per chunk.
 pub const GPU_CHUNKS: u64 = 16;
 
-/// The `Error::Io` action of a GPU failure, so that `--backend auto` can
-/// tell it from other failures and fall back to the CPU.
-const GPU_FAILED: &str = "the GPU engine failed on";
-
-fn gpu_error(e: GpuError) -> Error {
-    let adapter = e.adapter().unwrap_or("wgpu").to_string();
-    Error::Io {
-        action: GPU_FAILED,
-        path: PathBuf::from(adapter),
-        source: std::io::Error::other(e),
-    }
-}
-
-fn is_gpu_failure(e: &Error) -> bool {
-    matches!(e, Error::Io { action, .. } if *action == GPU_FAILED)
-}
-
 /// The engine a run uses, chosen from [`Backend`] and the precision, and
 /// why when `auto` did not pick the GPU.
 pub struct Engine {
@@ -143,8 +126,8 @@ impl Engine {
                 "the GPU engine computes in f32: add --precision f32 (or use --backend cpu)",
             )),
             Backend::Gpu => {
-                let gpu = Gpu::new().map_err(gpu_error)?;
-                let kernel = CrashKernel::new(&gpu).map_err(gpu_error)?;
+                let gpu = Gpu::new()?;
+                let kernel = CrashKernel::new(&gpu)?;
                 Ok(Engine {
                     gpu: Some(kernel),
                     note: None,
@@ -333,9 +316,7 @@ fn execute<T: Real>(
                         .collect()
                 });
                 let p32: Vec<CrashParams<f32>> = sampled.iter().map(|(p, _)| p.cast()).collect();
-                let outcomes = kernel
-                    .simulate(&p32, &study.tables.cast())
-                    .map_err(gpu_error)?;
+                let outcomes = kernel.simulate(&p32, &study.tables.cast())?;
                 sampled
                     .into_iter()
                     .zip(outcomes)
@@ -464,7 +445,7 @@ pub fn run_study_on(
     progress: &dyn Fn(u64),
 ) -> Result<RunResult> {
     match run_into(study, opts, engine, CHUNK, progress) {
-        Err(e) if opts.backend == Backend::Auto && is_gpu_failure(&e) => {
+        Err(e @ Error::Gpu(_)) if opts.backend == Backend::Auto => {
             let cpu = Engine {
                 gpu: None,
                 note: Some(format!("fell back to the CPU: {e}: {}", source_text(&e))),

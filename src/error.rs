@@ -8,6 +8,8 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::gpu::GpuError;
+
 /// A library error.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
@@ -40,6 +42,12 @@ pub enum Error {
     /// The worker thread pool could not be built.
     #[error("cannot start the worker threads")]
     ThreadPool(#[from] rayon::ThreadPoolBuildError),
+    /// The GPU engine failed: no adapter, a device that would not start or
+    /// was lost, a kernel that did not compile or run. The [`GpuError`]
+    /// names the adapter and the stage; `--backend auto` falls back to the
+    /// CPU on this variant alone.
+    #[error("the GPU engine failed")]
+    Gpu(#[from] GpuError),
     /// A study file is not valid TOML.
     #[error("{}: not a valid TOML study file", path.display())]
     Toml {
@@ -117,5 +125,18 @@ mod tests {
         );
         assert!(!e.is_input());
         assert_eq!(e.to_string(), "cannot read `x.csv`");
+    }
+
+    #[test]
+    fn gpu_error_is_typed_and_keeps_the_stage() {
+        let e = Error::from(GpuError::Device {
+            adapter: "llvmpipe".into(),
+            stage: "simulate",
+            message: "bad".into(),
+        });
+        assert!(!e.is_input());
+        assert!(matches!(&e, Error::Gpu(g) if g.stage() == "simulate"));
+        let source = std::error::Error::source(&e).unwrap().to_string();
+        assert_eq!(source, "GPU `llvmpipe` error during simulate: bad");
     }
 }

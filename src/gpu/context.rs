@@ -11,9 +11,13 @@ pub enum GpuError {
     /// The adapter refused to create a device.
     #[error("cannot create a device on `{adapter}`: {message}")]
     RequestDevice { adapter: String, message: String },
-    /// The device was lost (driver reset, hang, removal).
-    #[error("GPU device `{adapter}` was lost: {message}")]
-    DeviceLost { adapter: String, message: String },
+    /// The device was lost (driver reset, hang, removal), found at `stage`.
+    #[error("GPU device `{adapter}` was lost (found during {stage}): {message}")]
+    DeviceLost {
+        adapter: String,
+        stage: &'static str,
+        message: String,
+    },
     /// The device ran out of memory.
     #[error("GPU `{adapter}` out of memory during {stage}: {message}")]
     OutOfMemory {
@@ -44,6 +48,19 @@ impl GpuError {
             | GpuError::OutOfMemory { adapter, .. }
             | GpuError::Device { adapter, .. }
             | GpuError::Readback { adapter, .. } => Some(adapter),
+        }
+    }
+
+    /// What was being done: "adapter selection", "device creation",
+    /// "shader compilation", "simulate", "readback", ...
+    pub fn stage(&self) -> &'static str {
+        match self {
+            GpuError::NoAdapter(_) => "adapter selection",
+            GpuError::RequestDevice { .. } => "device creation",
+            GpuError::DeviceLost { stage, .. }
+            | GpuError::OutOfMemory { stage, .. }
+            | GpuError::Device { stage, .. } => stage,
+            GpuError::Readback { .. } => "readback",
         }
     }
 }
@@ -158,6 +175,7 @@ impl Gpu {
         if let Some(m) = self.lost.lock().unwrap_or_else(|p| p.into_inner()).clone() {
             return Err(GpuError::DeviceLost {
                 adapter: self.info.name.clone(),
+                stage,
                 message: m,
             });
         }
