@@ -166,6 +166,13 @@ impl Engine {
     pub fn adapter(&self) -> Option<String> {
         self.gpu.as_ref().map(|k| k.gpu().info.name.clone())
     }
+
+    /// Times the GPU kernel's compute passes with timestamp queries
+    /// ([`CrashKernel::with_pass_timing`]), for [`MemoryRun::gpu_pass_s`].
+    pub fn with_pass_timing(mut self) -> Self {
+        self.gpu = self.gpu.map(CrashKernel::with_pass_timing);
+        self
+    }
 }
 
 /// How to run a study.
@@ -218,6 +225,12 @@ pub struct MemoryRun {
     pub backend: &'static str,
     pub threads: usize,
     pub wall_s: f64,
+    /// Device time of the GPU compute passes within `wall_s`, from
+    /// timestamp queries (an engine [`Engine::with_pass_timing`] on a device
+    /// that has them); `None` on the CPU engine or without them.
+    pub gpu_pass_s: Option<f64>,
+    /// On the GPU engine, why `gpu_pass_s` is `None`.
+    pub gpu_pass_note: Option<String>,
     pub scenario_steps: u64,
     pub summary: StudySummary,
     /// As [`RunResult::clamped`].
@@ -379,6 +392,10 @@ pub fn run_in_memory_on(
         Ok(())
     };
     let gpu = engine.gpu.as_ref();
+    if let Some(k) = gpu {
+        // Drops what earlier runs left on the pass clock.
+        let _ = k.take_gpu_pass_s();
+    }
     let totals = match precision {
         Precision::F64 if gpu.is_some() => {
             return Err(Error::input(
@@ -408,11 +425,19 @@ pub fn run_in_memory_on(
             &mut sink,
         )?,
     };
+    let wall_s = t0.elapsed().as_secs_f64();
+    let (gpu_pass_s, gpu_pass_note) = match gpu.map(CrashKernel::take_gpu_pass_s) {
+        None => (None, None),
+        Some(Ok(s)) => (Some(s), None),
+        Some(Err(why)) => (None, Some(why)),
+    };
     Ok(MemoryRun {
         samples,
         backend: engine.backend(),
         threads: pool.current_num_threads(),
-        wall_s: t0.elapsed().as_secs_f64(),
+        wall_s,
+        gpu_pass_s,
+        gpu_pass_note,
         scenario_steps: totals.steps,
         summary: totals.summary,
         clamped: totals.clamped,

@@ -127,10 +127,14 @@ impl Gpu {
                 .join(" "),
             software: a.device_type == wgpu::DeviceType::Cpu,
         };
+        // Timestamp queries where the adapter has them, for the pass timing
+        // of `bench` (CrashKernel::with_pass_timing); the feature costs
+        // nothing until a pass writes a timestamp.
+        let features = adapter.features() & wgpu::Features::TIMESTAMP_QUERY;
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("chairsim"),
-                required_features: wgpu::Features::empty(),
+                required_features: features,
                 required_limits: adapter.limits(),
                 memory_hints: wgpu::MemoryHints::Performance,
                 ..Default::default()
@@ -165,6 +169,15 @@ impl Gpu {
             lost,
             uncaptured,
         })
+    }
+
+    /// Nanoseconds per timestamp tick, where the device has timestamp
+    /// queries (`wgpu::Features::TIMESTAMP_QUERY`); `None` where it has not.
+    pub fn timestamp_period_ns(&self) -> Option<f64> {
+        self.device
+            .features()
+            .contains(wgpu::Features::TIMESTAMP_QUERY)
+            .then(|| f64::from(self.queue.get_timestamp_period()))
     }
 
     /// An error if the device has been lost or reported an error outside

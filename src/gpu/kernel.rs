@@ -1,6 +1,8 @@
 //! The compiled kernels and their dispatch: upload, integrate, read back.
 
 use std::mem::size_of;
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
 
 use super::context::{Gpu, GpuError};
 use super::{MAX_BINDING_BYTES, WORKGROUP_SIZE, shaders};
@@ -76,6 +78,31 @@ pub struct CrashKernel {
     probe: wgpu::ComputePipeline,
     batch: usize,
     steps_per_dispatch: Option<u32>,
+    /// Wall time of [`CrashKernel::new`], s.
+    compile_s: f64,
+    timing: PassTiming,
+}
+
+/// Whether batches write timestamps around their compute pass.
+#[derive(Clone, Debug)]
+enum PassTiming {
+    /// The default: no queries, no extra readback.
+    Off,
+    /// Asked for, but the device has no `TIMESTAMP_QUERY`.
+    Unsupported,
+    /// Shared by clones, so that the engine reads what any of them ran.
+    On {
+        period_ns: f64,
+        clock: Arc<Mutex<PassClock>>,
+    },
+}
+
+/// Device time accumulated over batches since the last read.
+#[derive(Debug, Default)]
+struct PassClock {
+    total_s: f64,
+    /// Why the total is not to be trusted (timestamps out of order).
+    fault: Option<String>,
 }
 
 fn pipeline(
@@ -176,6 +203,7 @@ enum Entry {
 impl CrashKernel {
     /// Compiles the kernel for `gpu`.
     pub fn new(gpu: &Gpu) -> Result<Self, GpuError> {
+        let t0 = Instant::now();
         let source = shaders::crash_source();
         let (layout, simulate, probe) = gpu.scoped("shader compilation", || {
             let module = gpu
@@ -226,7 +254,53 @@ impl CrashKernel {
             probe,
             batch: by_binding.min(by_dispatch).min(MAX_BATCH),
             steps_per_dispatch: None,
+            compile_s: t0.elapsed().as_secs_f64(),
+            timing: PassTiming::Off,
         })
+    }
+
+    /// Wall time of [`Self::new`] (shader module, layouts, both pipelines;
+    /// the driver compiles the shader here), s. On a fresh device this is
+    /// the first-run compile cost, unless the driver keeps an on-disk
+    /// shader cache from earlier processes.
+    pub fn compile_s(&self) -> f64 {
+        self.compile_s
+    }
+
+    /// Writes timestamps at the start and end of each batch's compute pass
+    /// (all its dispatch slices) and accumulates the device time, for
+    /// [`Self::take_gpu_pass_s`]. Costs a query set and a 16-byte readback
+    /// per batch; without `TIMESTAMP_QUERY` on the device it does nothing.
+    pub fn with_pass_timing(mut self) -> Self {
+        self.timing = match self.gpu.timestamp_period_ns() {
+            Some(period_ns) => PassTiming::On {
+                period_ns,
+                clock: Arc::default(),
+            },
+            None => PassTiming::Unsupported,
+        };
+        self
+    }
+
+    /// Device seconds spent in compute passes since the last call (over
+    /// every batch of `simulate` and `probe`, by this kernel or its clones),
+    /// and resets the count; or why there is no such figure.
+    pub fn take_gpu_pass_s(&self) -> Result<f64, String> {
+        match &self.timing {
+            PassTiming::Off => Err("pass timing is off (CrashKernel::with_pass_timing)".into()),
+            PassTiming::Unsupported => Err(format!(
+                "adapter `{}` does not support timestamp queries (TIMESTAMP_QUERY)",
+                self.gpu.info.name
+            )),
+            PassTiming::On { clock, .. } => {
+                let mut c = clock.lock().unwrap_or_else(|p| p.into_inner());
+                let c = std::mem::take(&mut *c);
+                match c.fault {
+                    Some(f) => Err(f),
+                    None => Ok(c.total_s),
+                }
+            }
+        }
     }
 
     /// The device.
@@ -326,7 +400,17 @@ impl CrashKernel {
             status: -1.0,
             ..Default::default()
         };
-        let (out_staging, faults_staging) = gpu.scoped(stage, || {
+        let (out_staging, faults_staging, ticks_staging) = gpu.scoped(stage, || {
+            let queries = match &self.timing {
+                PassTiming::On { .. } => {
+                    Some(gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
+                        label: Some(stage),
+                        ty: wgpu::QueryType::Timestamp,
+                        count: 2,
+                    }))
+                }
+                _ => None,
+            };
             let params_buf = storage(gpu, "params", bytemuck::cast_slice(params));
             let tables_buf = storage(gpu, "tables", bytemuck::cast_slice(&table_words(tables)));
             let outcomes = storage(gpu, "outcomes", bytemuck::cast_slice(&vec![unfinished; n]));
@@ -383,7 +467,13 @@ impl CrashKernel {
             {
                 let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
                     label: Some(stage),
-                    timestamp_writes: None,
+                    timestamp_writes: queries.as_ref().map(|query_set| {
+                        wgpu::ComputePassTimestampWrites {
+                            query_set,
+                            beginning_of_pass_write_index: Some(0),
+                            end_of_pass_write_index: Some(1),
+                        }
+                    }),
                 });
                 pass.set_pipeline(match entry {
                     Entry::Simulate => &self.simulate,
@@ -402,10 +492,38 @@ impl CrashKernel {
             enc.copy_buffer_to_buffer(src, 0, &out_staging, 0, bytes);
             let faults_staging = staging(gpu, 4);
             enc.copy_buffer_to_buffer(&faults, 0, &faults_staging, 0, 4);
+            // Resolved into a QUERY_RESOLVE buffer, which cannot be mapped.
+            let ticks_staging = queries.as_ref().map(|q| {
+                let resolved = buffer(
+                    gpu,
+                    "timestamps",
+                    16,
+                    wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                );
+                enc.resolve_query_set(q, 0..2, &resolved, 0);
+                let s = staging(gpu, 16);
+                enc.copy_buffer_to_buffer(&resolved, 0, &s, 0, 16);
+                s
+            });
             gpu.queue.submit([enc.finish()]);
-            (out_staging, faults_staging)
+            (out_staging, faults_staging, ticks_staging)
         })?;
         let faults: Vec<u32> = gpu.read(&faults_staging)?;
+        if let (Some(s), PassTiming::On { period_ns, clock }) = (&ticks_staging, &self.timing) {
+            let ticks: Vec<u64> = gpu.read(s)?;
+            let mut c = clock.lock().unwrap_or_else(|p| p.into_inner());
+            match ticks[1].checked_sub(ticks[0]) {
+                Some(d) => c.total_s += d as f64 * period_ns * 1e-9,
+                None => {
+                    c.fault.get_or_insert_with(|| {
+                        format!(
+                            "adapter `{}` returned pass timestamps out of order",
+                            gpu.info.name
+                        )
+                    });
+                }
+            }
+        }
         let fault = |message: String| GpuError::Device {
             adapter: gpu.info.name.clone(),
             stage,

@@ -39,6 +39,13 @@
 //! [`GpuError`] that says what happened (the engine then stops, or falls back
 //! to the CPU under `--backend auto`).
 //!
+//! Timing (for `bench`): [`CrashKernel::compile_s`] is the wall time of
+//! compiling the kernel; with [`CrashKernel::with_pass_timing`] on a device
+//! with `TIMESTAMP_QUERY` (requested where the adapter has it), each batch's
+//! compute pass writes timestamps at its start and end, and
+//! [`CrashKernel::take_gpu_pass_s`] sums the device time. Off by default:
+//! no query sets, no extra readback.
+//!
 //! # Mirroring notes
 //!
 //! * WGSL has no references into structs: the set-up, the state, the force
