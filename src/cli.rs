@@ -59,10 +59,13 @@ pub enum Command {
     Params(ParamsArgs),
     /// Measure engine throughput on the built-in rail reference study.
     ///
-    /// Times the CPU engine on one thread and on all threads (one warm-up run,
-    /// then --repeat timed runs each) and reports scenarios/s and
-    /// scenario-steps/s, median and range, with warnings when a measurement
-    /// looks unreliable. Writes no files.
+    /// Times the CPU engine on one thread and on all threads, and with
+    /// --backend gpu|auto the WGSL engine (one warm-up run, then --repeat
+    /// timed runs each); reports scenarios/s and scenario-steps/s, median and
+    /// range, wall time, and for the GPU the adapter, the first-run shader
+    /// compile time and the compute passes' device time (timestamp queries,
+    /// where the adapter has them), with warnings when a measurement looks
+    /// unreliable or the adapter is a CPU. Writes no files.
     Bench(BenchArgs),
     /// Ride comfort (ISO 2631-1, seed 001): weigh a signal CSV, annoyance rates.
     Comfort(crate::cli_comfort::ComfortArgs),
@@ -192,7 +195,8 @@ pub struct BenchArgs {
     /// Floating-point precision of the simulation.
     #[arg(long, value_enum, default_value_t = PrecisionArg::F64)]
     pub precision: PrecisionArg,
-    /// gpu: also time the WGSL engine (needs --precision f32).
+    /// gpu: also time the WGSL engine (needs --precision f32); auto: also
+    /// time it where it starts (any adapter), else say why not.
     #[arg(long, value_enum, default_value_t = Backend::Cpu)]
     pub backend: Backend,
 }
@@ -641,6 +645,34 @@ struct Config {
     wall_s: Vec<f64>,
     scenarios_per_s: Vec<f64>,
     steps_per_s: Vec<f64>,
+    /// The GPU side, on the GPU engine only.
+    gpu: Option<GpuTimes>,
+}
+
+/// What `bench` measures of the GPU engine beyond throughput.
+struct GpuTimes {
+    info: chairsim::gpu::GpuInfo,
+    /// Wall time of compiling the kernel on the fresh device, s.
+    shader_compile_s: f64,
+    timestamp_period_ns: Option<f64>,
+    /// Device time of the compute passes, per timed run (`wall_s` order);
+    /// empty when unavailable.
+    pass_s: Vec<f64>,
+    /// Why `pass_s` is empty.
+    pass_note: Option<String>,
+}
+
+impl GpuTimes {
+    /// Median share of each run's wall time spent in the compute passes.
+    fn pass_share(&self, wall_s: &[f64]) -> Option<f64> {
+        let shares: Vec<f64> = self
+            .pass_s
+            .iter()
+            .zip(wall_s)
+            .map(|(g, w)| g / w.max(1e-12))
+            .collect();
+        (!shares.is_empty()).then(|| median(&shares))
+    }
 }
 
 fn spread(xs: &[f64]) -> Value {
@@ -649,6 +681,29 @@ fn spread(xs: &[f64]) -> Value {
         "min": xs.iter().copied().fold(f64::INFINITY, f64::min),
         "max": xs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
     })
+}
+
+/// The GPU engine for `bench`, with its compute passes timed: required
+/// under `--backend gpu`; under `auto`, where it starts (any adapter:
+/// this measures it), else the reason it was left out.
+fn bench_gpu_engine(
+    backend: Backend,
+    precision: Precision,
+) -> Result<(Option<engine::Engine>, Option<String>)> {
+    let started = match backend {
+        Backend::Cpu => return Ok((None, None)),
+        Backend::Gpu => engine::Engine::select(engine::Backend::Gpu, precision)?,
+        Backend::Auto => match engine::Engine::select(engine::Backend::Gpu, precision) {
+            Ok(e) => e,
+            Err(e) => {
+                return Ok((
+                    None,
+                    Some(format!("gpu not timed: {:#}", anyhow::Error::from(e))),
+                ));
+            }
+        },
+    };
+    Ok((Some(started.with_pass_timing()), None))
 }
 
 fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
@@ -666,10 +721,7 @@ fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
     let mut warnings = Vec::new();
     let mut steps_per_run = 0;
     let cpu_engine = engine::Engine::cpu();
-    let gpu_engine = match args.backend {
-        Backend::Cpu => None,
-        _ => Some(engine::Engine::select(engine::Backend::Gpu, precision)?),
-    };
+    let (gpu_engine, gpu_skipped) = bench_gpu_engine(args.backend, precision)?;
     let mut runs = vec![
         ("single thread", Some(1), &cpu_engine),
         ("all threads", None, &cpu_engine),
@@ -688,6 +740,13 @@ fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
             wall_s: Vec::new(),
             scenarios_per_s: Vec::new(),
             steps_per_s: Vec::new(),
+            gpu: eng.gpu.as_ref().map(|k| GpuTimes {
+                info: k.gpu().info.clone(),
+                shader_compile_s: k.compile_s(),
+                timestamp_period_ns: k.gpu().timestamp_period_ns(),
+                pass_s: Vec::new(),
+                pass_note: None,
+            }),
         };
         for _ in 0..args.repeat {
             let r = engine::run_in_memory_on(&study, n, precision, threads, eng)?;
@@ -697,6 +756,24 @@ fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
             c.wall_s.push(r.wall_s);
             c.scenarios_per_s.push(r.samples as f64 / wall);
             c.steps_per_s.push(r.scenario_steps as f64 / wall);
+            if let Some(g) = &mut c.gpu {
+                match (r.gpu_pass_s, r.gpu_pass_note) {
+                    (Some(s), _) => g.pass_s.push(s),
+                    (None, note) => g.pass_note = note,
+                }
+            }
+        }
+        if let Some(g) = &mut c.gpu {
+            // All runs or none: a figure that covers only some would mislead.
+            if g.pass_note.is_some() {
+                g.pass_s.clear();
+            }
+            if g.info.software {
+                warnings.push(format!(
+                    "{label}: adapter `{}` is a CPU (software) device: its times are the shader running on the CPU cores, not on a GPU",
+                    g.info.name
+                ));
+            }
         }
         let med = median(&c.wall_s);
         if c.wall_s.len() >= 3 && c.wall_s[0] > 1.25 * med {
@@ -731,6 +808,7 @@ fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
         let runs: Vec<Value> = configs
             .iter()
             .map(|c| {
+                let g = c.gpu.as_ref();
                 json!({
                     "backend": c.backend,
                     "adapter": c.adapter,
@@ -740,6 +818,16 @@ fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
                     "wall_s": c.wall_s,
                     "scenarios_per_s": spread(&c.scenarios_per_s),
                     "scenario_steps_per_s": spread(&c.steps_per_s),
+                    // GPU only (null on the CPU engine).
+                    "adapter_type": g.map(|g| &g.info.device_type),
+                    "software_adapter": g.map(|g| g.info.software),
+                    "driver": g.map(|g| &g.info.driver),
+                    "shader_compile_s": g.map(|g| g.shader_compile_s),
+                    "timestamp_query": g.map(|g| g.timestamp_period_ns.is_some()),
+                    "timestamp_period_ns": g.and_then(|g| g.timestamp_period_ns),
+                    "gpu_pass_s": g.and_then(|g| (!g.pass_s.is_empty()).then_some(&g.pass_s)),
+                    "gpu_pass_share": g.and_then(|g| g.pass_share(&c.wall_s)),
+                    "gpu_pass_note": g.and_then(|g| g.pass_note.as_ref()),
                 })
             })
             .collect();
@@ -752,6 +840,7 @@ fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
             "machine": { "cores": cores, "cpu": cpu },
             "runs": runs,
             "speedup_all_vs_single": speedup,
+            "gpu_skipped": gpu_skipped,
             "warnings": warnings,
         });
         serde_json::to_writer_pretty(&mut out, &v)?;
@@ -770,11 +859,14 @@ fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
         writeln!(out, "machine: {cpu}, {cores} cores")?;
         writeln!(
             out,
-            "{:<14} {:>7}  {:>28}  {:>32}",
+            "{:<14} {:>7}  {:>28}  {:>32}  {:>8}  {:>18}  {:>16}",
             "config",
             "threads",
             "scenarios/s median [min–max]",
-            "scenario-steps/s median [min–max]"
+            "scenario-steps/s median [min–max]",
+            "wall_s",
+            "gpu_pass_s (share)",
+            "shader_compile_s"
         )?;
         for c in &configs {
             let s = &c.scenarios_per_s;
@@ -787,13 +879,29 @@ fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
             };
             let (slo, shi) = mm(s);
             let (tlo, thi) = mm(t);
+            // Medians; "-": not applicable (CPU), "n/a": not measurable.
+            let (pass, compile) = match &c.gpu {
+                None => ("-".to_string(), "-".to_string()),
+                Some(g) => (
+                    match g.pass_share(&c.wall_s) {
+                        Some(share) => {
+                            format!("{:.4} ({:.0} %)", median(&g.pass_s), 100.0 * share)
+                        }
+                        None => "n/a".to_string(),
+                    },
+                    format!("{:.3}", g.shader_compile_s),
+                ),
+            };
             writeln!(
                 out,
-                "{:<14} {:>7}  {:>28}  {:>32}",
+                "{:<14} {:>7}  {:>28}  {:>32}  {:>8.4}  {:>18}  {:>16}",
                 c.label,
                 c.threads,
                 format!("{:.0} [{:.0}–{:.0}]", median(s), slo, shi),
                 format!("{:.3e} [{:.3e}–{:.3e}]", median(t), tlo, thi),
+                median(&c.wall_s),
+                pass,
+                compile,
             )?;
         }
         writeln!(out, "all threads / single thread: {speedup:.2}×")?;
@@ -804,6 +912,33 @@ fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
                 g.adapter,
                 median(&g.scenarios_per_s) / median(&configs[1].scenarios_per_s)
             )?;
+        }
+        for c in &configs {
+            let Some(g) = &c.gpu else { continue };
+            let i = &g.info;
+            writeln!(
+                out,
+                "{}: adapter {} ({}, {}, {}); timestamp queries: {}",
+                c.label,
+                i.name,
+                i.backend,
+                i.device_type,
+                if i.driver.is_empty() {
+                    "no driver info"
+                } else {
+                    &i.driver
+                },
+                match g.timestamp_period_ns {
+                    Some(p) => format!("supported, {p} ns per tick"),
+                    None => "not supported".to_string(),
+                }
+            )?;
+            if let Some(note) = &g.pass_note {
+                writeln!(out, "{}: gpu_pass_s n/a: {note}", c.label)?;
+            }
+        }
+        if let Some(skipped) = &gpu_skipped {
+            writeln!(out, "{skipped}")?;
         }
         for w in &warnings {
             writeln!(out, "warning: {w}")?;

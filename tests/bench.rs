@@ -1,0 +1,230 @@
+//! `chairsim bench` on the GPU engine: pass time from timestamp queries
+//! beside wall time, first-run shader compile time, the adapter.
+//!
+//! Like `tests/gpu.rs`, the device tests need an adapter (Mesa lavapipe in
+//! CI): without one they skip with a message, except under `CI=true`, where
+//! they fail.
+//!
+//! Run: `XDG_RUNTIME_DIR=$(mktemp -d) cargo test --release --test bench`.
+
+use std::process::{Command, Output};
+
+use chairsim::gpu::{CrashKernel, Gpu};
+use chairsim::model::Tables;
+use chairsim::params::CrashParams;
+use serde_json::Value;
+
+fn in_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| v == "true")
+}
+
+/// Straight to stderr, past the test harness's capture, so that a skip is
+/// seen.
+fn skip(why: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "skipping: {why}");
+}
+
+/// `chairsim bench ARGS` in a fresh directory with its own
+/// `XDG_RUNTIME_DIR`.
+fn bench(args: &[&str]) -> Output {
+    let dir = tempfile::tempdir().unwrap();
+    let xdg = dir.path().join("xdg");
+    std::fs::create_dir(&xdg).unwrap();
+    Command::new(env!("CARGO_BIN_EXE_chairsim"))
+        .arg("bench")
+        .args(args)
+        .current_dir(dir.path())
+        .env("XDG_RUNTIME_DIR", &xdg)
+        .env_remove("RAYON_NUM_THREADS")
+        .output()
+        .unwrap()
+}
+
+/// The output of a GPU bench, or `None` (skip) when no adapter was found
+/// outside CI; any other failure fails the test.
+fn gpu_bench(args: &[&str]) -> Option<Output> {
+    let out = bench(args);
+    if out.status.success() {
+        return Some(out);
+    }
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    if stderr.contains("no GPU adapter") && !in_ci() {
+        skip(&format!("no GPU adapter: {stderr}"));
+        return None;
+    }
+    panic!("bench {args:?} failed: {stderr}");
+}
+
+fn f64_of(v: &Value, what: &str) -> f64 {
+    v.as_f64()
+        .unwrap_or_else(|| panic!("{what} is not a number: {v}"))
+}
+
+#[test]
+fn gpu_bench_json_has_pass_and_compile_times() {
+    let args = [
+        "--json",
+        "--scenarios",
+        "64",
+        "--repeat",
+        "2",
+        "--backend",
+        "gpu",
+        "--precision",
+        "f32",
+    ];
+    let Some(out) = gpu_bench(&args) else { return };
+    let v: Value = serde_json::from_slice(&out.stdout).expect("bench JSON");
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 3, "{v:#}");
+    for cpu in &runs[..2] {
+        assert_eq!(cpu["backend"], "cpu");
+        for field in ["shader_compile_s", "gpu_pass_s", "gpu_pass_share"] {
+            assert!(cpu[field].is_null(), "cpu {field}: {}", cpu[field]);
+        }
+    }
+    let g = &runs[2];
+    assert_eq!(g["backend"], "gpu");
+    assert!(!g["adapter"].as_str().unwrap().is_empty());
+    let compile_s = f64_of(&g["shader_compile_s"], "shader_compile_s");
+    assert!(compile_s > 0.0 && compile_s.is_finite(), "{compile_s}");
+    let wall_s: Vec<f64> = g["wall_s"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| f64_of(w, "wall_s"))
+        .collect();
+    assert_eq!(wall_s.len(), 2);
+    let timestamps = g["timestamp_query"].as_bool().unwrap();
+    eprintln!(
+        "bench on {}: timestamp queries {}, shader_compile_s {compile_s:.3}",
+        g["adapter"],
+        if timestamps {
+            "supported"
+        } else {
+            "not supported"
+        }
+    );
+    if g["gpu_pass_s"].is_null() {
+        // Unavailable: said why, and no share made up.
+        let note = g["gpu_pass_note"]
+            .as_str()
+            .expect("a reason for no pass time");
+        assert!(!note.is_empty());
+        assert!(g["gpu_pass_share"].is_null());
+        if !timestamps {
+            assert!(note.contains("timestamp queries"), "{note}");
+        }
+    } else {
+        assert!(timestamps);
+        assert!(g["gpu_pass_note"].is_null());
+        let pass_s = g["gpu_pass_s"].as_array().unwrap();
+        assert_eq!(pass_s.len(), wall_s.len());
+        for (p, &w) in pass_s.iter().zip(&wall_s) {
+            // The passes run within the run's wall time.
+            let p = f64_of(p, "gpu_pass_s");
+            assert!(p > 0.0 && p <= w, "gpu_pass_s {p} vs wall_s {w}");
+        }
+        let share = f64_of(&g["gpu_pass_share"], "gpu_pass_share");
+        assert!(share > 0.0 && share <= 1.0, "{share}");
+    }
+    let warnings: Vec<&str> = v["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap())
+        .collect();
+    if g["software_adapter"] == true {
+        assert!(
+            warnings.iter().any(|w| w.contains("is a CPU")),
+            "{warnings:?}"
+        );
+    }
+    assert!(v["gpu_skipped"].is_null());
+}
+
+#[test]
+fn gpu_bench_table_shows_pass_and_compile_columns() {
+    let args = [
+        "--scenarios",
+        "16",
+        "--repeat",
+        "1",
+        "--backend",
+        "gpu",
+        "--precision",
+        "f32",
+    ];
+    let Some(out) = gpu_bench(&args) else { return };
+    let text = String::from_utf8(out.stdout).unwrap();
+    let header = text.lines().nth(2).unwrap();
+    for column in ["wall_s", "gpu_pass_s (share)", "shader_compile_s"] {
+        assert!(header.contains(column), "{header}");
+    }
+    let gpu_row = text.lines().find(|l| l.starts_with("gpu ")).unwrap();
+    assert!(
+        gpu_row.contains('%') || gpu_row.contains("n/a"),
+        "{gpu_row}"
+    );
+    assert!(text.contains("timestamp queries: "), "{text}");
+    if gpu_row.contains("n/a") {
+        assert!(text.contains("gpu_pass_s n/a: "), "{text}");
+    }
+}
+
+#[test]
+fn auto_bench_says_why_the_gpu_was_not_timed() {
+    // f64: the GPU engine is left out before any device is started.
+    let out = bench(&[
+        "--json",
+        "--scenarios",
+        "2",
+        "--repeat",
+        "1",
+        "--backend",
+        "auto",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["runs"].as_array().unwrap().len(), 2);
+    let skipped = v["gpu_skipped"].as_str().unwrap();
+    assert!(skipped.contains("--precision f32"), "{skipped}");
+}
+
+#[test]
+fn pass_timing_is_opt_in_and_reset_by_each_read() {
+    let gpu = match Gpu::new() {
+        Ok(g) => g,
+        Err(e) if in_ci() => panic!("CI=true and no GPU adapter: {e}"),
+        Err(e) => return skip(&format!("no GPU adapter: {e}")),
+    };
+    let plain = CrashKernel::new(&gpu).unwrap_or_else(|e| panic!("{e}"));
+    assert!(plain.compile_s() > 0.0);
+    let off = plain
+        .take_gpu_pass_s()
+        .expect_err("timing is off by default");
+    assert!(off.contains("off"), "{off}");
+    let timed = plain.with_pass_timing();
+    let mut p = CrashParams::<f64>::defaults();
+    p.sim_duration_ms = 5.0;
+    p.settle_ms = 1.0;
+    let params = vec![p.cast::<f32>(); 4];
+    let tables = Tables::<f32>::default();
+    timed.simulate(&params, &tables).unwrap();
+    match gpu.timestamp_period_ns() {
+        Some(_) => {
+            let s = timed.take_gpu_pass_s().unwrap();
+            assert!(s > 0.0 && s.is_finite(), "{s}");
+            assert_eq!(timed.take_gpu_pass_s(), Ok(0.0), "a read resets it");
+        }
+        None => {
+            let why = timed.take_gpu_pass_s().expect_err("no timestamp queries");
+            assert!(why.contains("timestamp queries"), "{why}");
+        }
+    }
+}
