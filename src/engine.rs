@@ -26,7 +26,7 @@ use rayon::prelude::*;
 use serde_json::{Value, json};
 
 use crate::error::{Error, Result};
-use crate::gpu::{CrashKernel, Gpu, GpuError};
+use crate::gpu::{CrashKernel, Gpu};
 use crate::model::{self, OutputKind, OutputSpec, Tables};
 use crate::output::AtomicFile;
 use crate::params::{CrashParams, Kind};
@@ -100,21 +100,9 @@ impl Backend {
 /// to fill a large GPU. Summaries and rows are still handled per chunk.
 pub const GPU_CHUNKS: u64 = 16;
 
-/// The `Error::Io` action of a GPU failure, so that `--backend auto` can
-/// tell it from other failures and fall back to the CPU.
-const GPU_FAILED: &str = "the GPU engine failed on";
-
-fn gpu_error(e: GpuError) -> Error {
-    let adapter = e.adapter().unwrap_or("wgpu").to_string();
-    Error::Io {
-        action: GPU_FAILED,
-        path: PathBuf::from(adapter),
-        source: std::io::Error::other(e),
-    }
-}
-
+/// Whether `--backend auto` should rerun on the CPU after this error.
 pub(crate) fn is_gpu_failure(e: &Error) -> bool {
-    matches!(e, Error::Io { action, .. } if *action == GPU_FAILED)
+    matches!(e, Error::Gpu(_))
 }
 
 /// The engine a run uses, chosen from [`Backend`] and the precision, and
@@ -144,8 +132,8 @@ impl Engine {
                 "the GPU engine computes in f32: add --precision f32 (or use --backend cpu)",
             )),
             Backend::Gpu => {
-                let gpu = Gpu::new().map_err(gpu_error)?;
-                let kernel = CrashKernel::new(&gpu).map_err(gpu_error)?;
+                let gpu = Gpu::new()?;
+                let kernel = CrashKernel::new(&gpu)?;
                 Ok(Engine {
                     gpu: Some(kernel),
                     note: None,
@@ -211,6 +199,13 @@ impl Engine {
     pub fn adapter(&self) -> Option<String> {
         self.gpu.as_ref().map(|k| k.gpu().info.name.clone())
     }
+
+    /// Times the GPU kernel's compute passes with timestamp queries
+    /// ([`CrashKernel::with_pass_timing`]), for [`MemoryRun::gpu_pass_s`].
+    pub fn with_pass_timing(mut self) -> Self {
+        self.gpu = self.gpu.map(CrashKernel::with_pass_timing);
+        self
+    }
 }
 
 /// How to run a study.
@@ -263,6 +258,12 @@ pub struct MemoryRun {
     pub backend: &'static str,
     pub threads: usize,
     pub wall_s: f64,
+    /// Device time of the GPU compute passes within `wall_s`, from
+    /// timestamp queries (an engine [`Engine::with_pass_timing`] on a device
+    /// that has them); `None` on the CPU engine or without them.
+    pub gpu_pass_s: Option<f64>,
+    /// On the GPU engine, why `gpu_pass_s` is `None`.
+    pub gpu_pass_note: Option<String>,
     pub scenario_steps: u64,
     pub summary: StudySummary,
     /// As [`RunResult::clamped`].
@@ -377,9 +378,7 @@ pub(crate) fn simulate_points<T: Real>(
                     .collect()
             });
             let p32: Vec<CrashParams<f32>> = sampled.iter().map(|(p, _)| p.cast()).collect();
-            let outcomes = kernel
-                .simulate(&p32, &study.tables.cast())
-                .map_err(gpu_error)?;
+            let outcomes = kernel.simulate(&p32, &study.tables.cast())?;
             sampled
                 .into_iter()
                 .zip(outcomes)
@@ -529,6 +528,10 @@ pub fn run_in_memory_on(
         Ok(())
     };
     let gpu = engine.gpu.as_ref();
+    if let Some(k) = gpu {
+        // Drops what earlier runs left on the pass clock.
+        let _ = k.take_gpu_pass_s();
+    }
     let totals = match precision {
         Precision::F64 if gpu.is_some() => {
             return Err(Error::input(
@@ -558,11 +561,19 @@ pub fn run_in_memory_on(
             &mut sink,
         )?,
     };
+    let wall_s = t0.elapsed().as_secs_f64();
+    let (gpu_pass_s, gpu_pass_note) = match gpu.map(CrashKernel::take_gpu_pass_s) {
+        None => (None, None),
+        Some(Ok(s)) => (Some(s), None),
+        Some(Err(why)) => (None, Some(why)),
+    };
     Ok(MemoryRun {
         samples,
         backend: engine.backend(),
         threads: pool.current_num_threads(),
-        wall_s: t0.elapsed().as_secs_f64(),
+        wall_s,
+        gpu_pass_s,
+        gpu_pass_note,
         scenario_steps: totals.steps,
         summary: totals.summary,
         clamped: totals.clamped,

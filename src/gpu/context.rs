@@ -11,9 +11,13 @@ pub enum GpuError {
     /// The adapter refused to create a device.
     #[error("cannot create a device on `{adapter}`: {message}")]
     RequestDevice { adapter: String, message: String },
-    /// The device was lost (driver reset, hang, removal).
-    #[error("GPU device `{adapter}` was lost: {message}")]
-    DeviceLost { adapter: String, message: String },
+    /// The device was lost (driver reset, hang, removal), found at `stage`.
+    #[error("GPU device `{adapter}` was lost (found during {stage}): {message}")]
+    DeviceLost {
+        adapter: String,
+        stage: &'static str,
+        message: String,
+    },
     /// The device ran out of memory.
     #[error("GPU `{adapter}` out of memory during {stage}: {message}")]
     OutOfMemory {
@@ -44,6 +48,19 @@ impl GpuError {
             | GpuError::OutOfMemory { adapter, .. }
             | GpuError::Device { adapter, .. }
             | GpuError::Readback { adapter, .. } => Some(adapter),
+        }
+    }
+
+    /// What was being done: "adapter selection", "device creation",
+    /// "shader compilation", "simulate", "readback", ...
+    pub fn stage(&self) -> &'static str {
+        match self {
+            GpuError::NoAdapter(_) => "adapter selection",
+            GpuError::RequestDevice { .. } => "device creation",
+            GpuError::DeviceLost { stage, .. }
+            | GpuError::OutOfMemory { stage, .. }
+            | GpuError::Device { stage, .. } => stage,
+            GpuError::Readback { .. } => "readback",
         }
     }
 }
@@ -110,10 +127,14 @@ impl Gpu {
                 .join(" "),
             software: a.device_type == wgpu::DeviceType::Cpu,
         };
+        // Timestamp queries where the adapter has them, for the pass timing
+        // of `bench` (CrashKernel::with_pass_timing); the feature costs
+        // nothing until a pass writes a timestamp.
+        let features = adapter.features() & wgpu::Features::TIMESTAMP_QUERY;
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("chairsim"),
-                required_features: wgpu::Features::empty(),
+                required_features: features,
                 required_limits: adapter.limits(),
                 memory_hints: wgpu::MemoryHints::Performance,
                 ..Default::default()
@@ -150,6 +171,15 @@ impl Gpu {
         })
     }
 
+    /// Nanoseconds per timestamp tick, where the device has timestamp
+    /// queries (`wgpu::Features::TIMESTAMP_QUERY`); `None` where it has not.
+    pub fn timestamp_period_ns(&self) -> Option<f64> {
+        self.device
+            .features()
+            .contains(wgpu::Features::TIMESTAMP_QUERY)
+            .then(|| f64::from(self.queue.get_timestamp_period()))
+    }
+
     /// An error if the device has been lost or reported an error outside
     /// any scope since the last check.
     pub fn check(&self, stage: &'static str) -> Result<(), GpuError> {
@@ -158,6 +188,7 @@ impl Gpu {
         if let Some(m) = self.lost.lock().unwrap_or_else(|p| p.into_inner()).clone() {
             return Err(GpuError::DeviceLost {
                 adapter: self.info.name.clone(),
+                stage,
                 message: m,
             });
         }
