@@ -1,6 +1,6 @@
 //! Study files: TOML → raw serde structs → validated [`Study`].
 //!
-//! A study file has three sections (MODEL.md §4):
+//! A study file has three sections (MODEL.md §4) and an optional fourth:
 //!
 //! ```toml
 //! [study]
@@ -24,6 +24,9 @@
 //!
 //! [vary]                    # parameter = distribution
 //! mu_seat = { dist = "uniform", min = 0.3, max = 0.6 }
+//!
+//! [groups]                  # ranking designs: factors moved and ranked together
+//! frictions = ["mu_seat", "mu_backrest"]
 //! ```
 //!
 //! Parsing ([`RawFile`]) only checks TOML syntax and collects every key in
@@ -246,6 +249,9 @@ pub struct Study {
     pub profile_file: Option<PathBuf>,
     /// Varied parameters, in `[vary]` order.
     pub varied: Vec<Varied>,
+    /// `[groups]`: name and member names of each group of more than one
+    /// factor (or renamed), in file order; see [`Study::factor_groups`].
+    pub groups: Vec<(String, Vec<String>)>,
     /// Tables loaded from `pulse_file` / `obstacle_law_file`.
     pub tables: Tables<f64>,
     pub pulse_file: Option<PathBuf>,
@@ -292,6 +298,7 @@ impl Study {
             ride_tables: RideTables::default(),
             profile_file: None,
             varied: Vec::new(),
+            groups: Vec::new(),
             tables: Tables::default(),
             pulse_file: None,
             obstacle_law_file: None,
@@ -328,9 +335,69 @@ impl Study {
             path: PathBuf::from(source),
             source: e,
         })?;
+        let has_groups = raw.groups.is_some();
         let cx = Cx { source, dir };
-        let study = cx.validate(raw, stem)?;
+        let mut study = cx.validate(raw, stem)?;
+        if has_groups {
+            // The space parser validates `[groups]` against `[vary]` exactly
+            // as for `sa` space files (a study file is a space file).
+            let space = crate::sensitivity::Space::from_toml_str(text, source)?;
+            study.groups = space
+                .groups
+                .iter()
+                .filter(|g| g.members.len() > 1 || g.name != space.factors[g.members[0]].name)
+                .map(|g| {
+                    let names = g.members.iter().map(|&i| space.factors[i].name.clone());
+                    (g.name.clone(), names.collect())
+                })
+                .collect();
+            if !study.is_ranking() {
+                study.warnings.push(format!(
+                    "{source}: groups: only the saltelli and morris designs move and rank factors in groups; this study's sampler is \"{}\", so [groups] is not used",
+                    study.sampler_name()
+                ));
+            }
+            // The designs are built with the groups now known.
+            let mut warnings = Vec::new();
+            study.check_design(source, true, &mut warnings)?;
+        }
         Ok(study)
+    }
+
+    /// The groups the ranking designs move and rank together: every varied
+    /// parameter in exactly one, ordered by first member (indices into
+    /// `varied`, increasing); a parameter outside `[groups]` is a group of
+    /// its own named after it.
+    pub fn factor_groups(&self) -> Vec<(String, Vec<usize>)> {
+        let mut out: Vec<(String, Vec<usize>)> = Vec::new();
+        for (i, v) in self.varied.iter().enumerate() {
+            match self
+                .groups
+                .iter()
+                .find(|(_, m)| m.iter().any(|n| n == v.name))
+            {
+                Some((name, members)) => {
+                    if out.iter().any(|(n, _)| n == name) {
+                        continue;
+                    }
+                    let idx = self
+                        .varied
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, w)| members.iter().any(|n| n == w.name))
+                        .map(|(j, _)| j)
+                        .collect();
+                    out.push((name.clone(), idx));
+                }
+                None => out.push((v.name.to_string(), vec![i])),
+            }
+        }
+        out
+    }
+
+    /// The group memberships as the designs take them ([`Study::factor_groups`]).
+    pub fn group_members(&self) -> Vec<Vec<usize>> {
+        self.factor_groups().into_iter().map(|(_, m)| m).collect()
     }
 
     /// The number of point-set dimensions (varied parameters).
@@ -778,7 +845,7 @@ impl Study {
             Design::Points => Ok(()),
             Design::Saltelli(s) => {
                 let k = self.varied.len();
-                let members = (0..k).map(|i| vec![i]).collect();
+                let members = self.group_members();
                 if let Err(e) = crate::sensitivity::design::SaltelliDesign::new(
                     k,
                     members,
@@ -977,6 +1044,9 @@ impl<'de> Deserialize<'de> for Ordered {
 struct RawFile {
     #[serde(default)]
     study: Option<RawStudy>,
+    /// Checked by the space parser ([`crate::sensitivity::Space`]).
+    #[serde(default)]
+    groups: Option<Ordered>,
     #[serde(default)]
     fixed: Option<Ordered>,
     #[serde(default)]
@@ -1003,7 +1073,7 @@ struct RawStudy {
     other: Ordered,
 }
 
-const SECTIONS: &[&str] = &["study", "fixed", "vary"];
+const SECTIONS: &[&str] = &["study", "fixed", "vary", "groups"];
 const STUDY_KEYS: &[&str] = &[
     "name",
     "model",
@@ -1230,7 +1300,7 @@ impl Cx<'_> {
             return Err(self.err(
                 key.clone(),
                 format!(
-                    "unknown section; allowed [study], [fixed], [vary]{}",
+                    "unknown section; allowed [study], [fixed], [vary], [groups]{}",
                     did_you_mean(key, SECTIONS.iter().copied())
                 ),
             ));

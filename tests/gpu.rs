@@ -1018,3 +1018,63 @@ fn under_auto_a_lost_device_hands_the_run_to_the_cpu() {
     assert_eq!(r.summary_json["manifest"]["backend_note"], note);
     assert_eq!(r.summary.n_scenarios, 16);
 }
+
+/// Ranking designs run on the device too: a small Saltelli study on the GPU
+/// gives the CPU-f32 ranking, index for index, to within the f32 rounding
+/// of the outputs, and the manifest says which engine ran it.
+#[test]
+fn ranking_studies_run_on_the_gpu() {
+    use chairsim::engine::{Backend, Precision};
+    use chairsim::ranking::{self, RunOptions};
+    let Some((gpu, _, _)) = device() else {
+        return;
+    };
+    let text = r#"
+[study]
+sampler = "saltelli"
+samples = 16
+replicates = 2
+seed = 5
+rank_outputs = ["head_excursion_m", "impact_speed_mps"]
+[fixed]
+pulse_duration_ms = 60
+sim_duration_ms = 120
+settle_ms = 20
+[vary]
+pulse_peak_g = { dist = "uniform", min = 3, max = 9 }
+mu_seat = { dist = "uniform", min = 0.3, max = 0.6 }
+obstacle_distance_m = { dist = "uniform", min = 0.2, max = 0.4 }
+"#;
+    let study = Study::from_toml_str(text, "rk.toml", Path::new("."), "rk").unwrap();
+    let run = |backend: Backend| {
+        let dir = tempfile::tempdir().unwrap();
+        let opts = RunOptions {
+            out_dir: dir.path().to_path_buf(),
+            precision: Precision::F32,
+            backend,
+            ..Default::default()
+        };
+        let r = ranking::run_ranking(&study, &opts, &|_, _| {}).unwrap();
+        let csv = std::fs::read_to_string(&r.ranking_csv).unwrap();
+        (r, csv, dir)
+    };
+    let (g, g_csv, _gd) = run(Backend::Gpu);
+    let (c, c_csv, _cd) = run(Backend::Cpu);
+    assert_eq!(g.summary_json["manifest"]["backend"], "gpu");
+    assert_eq!(
+        g.summary_json["manifest"]["adapter"],
+        gpu.info.name.as_str()
+    );
+    assert_eq!(c.summary_json["manifest"]["backend"], "cpu");
+    assert_eq!(g.scenarios, 16 * 5 * 2);
+    assert_eq!(g_csv.lines().count(), c_csv.lines().count());
+    let mut worst = 0.0f64;
+    for (a, b) in g_csv.lines().zip(c_csv.lines()).skip(1) {
+        let (a, b): (Vec<&str>, Vec<&str>) = (a.split(',').collect(), b.split(',').collect());
+        assert_eq!(a[..3], b[..3]);
+        let (x, y): (f64, f64) = (a[3].parse().unwrap(), b[3].parse().unwrap());
+        worst = worst.max((x - y).abs());
+    }
+    println!("ranking on the GPU vs CPU f32: largest index difference {worst:.2e}");
+    assert!(worst < 0.02, "{g_csv}\n{c_csv}");
+}

@@ -450,3 +450,96 @@ fn the_reference_ranking_study_is_valid() {
     assert!(s.warnings.is_empty(), "{:?}", s.warnings);
     assert_eq!(s.dims(), 11);
 }
+
+/// `[groups]`: the designs move the two frictions together and rank them as
+/// one factor; the group's total index covers both members (it is at least
+/// each member's own, here both near 0), and `rank` reads the groups back
+/// from summary.json.
+#[test]
+fn grouped_factors_are_moved_and_ranked_together() {
+    let groups = "\n[groups]\nfrictions = [\"mu_backrest\", \"mu_seat\"]\n";
+    let s = study(&(dominant_pulse("saltelli", 32, "replicates = 4") + groups));
+    assert_eq!(s.group_members(), [vec![0], vec![1, 2]]);
+    let dir = tempfile::tempdir().unwrap();
+    let r = ranking::run_ranking(&s, &opts(dir.path(), 2), &|_, _| {}).unwrap();
+    // Two groups: A, AB1, AB2, B per base row.
+    assert_eq!(r.scenarios, 4 * 32 * 4);
+    let csv = std::fs::read_to_string(dir.path().join("scenarios.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .take(4)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let blocks: Vec<&str> = rows.iter().map(|r| r[2]).collect();
+    assert_eq!(blocks, ["A", "AB1", "AB2", "B"]);
+    // AB2 takes both frictions from B and keeps the pulse of A.
+    let (a, ab2, b) = (&rows[0], &rows[2], &rows[3]);
+    assert_eq!(ab2[3], a[3]);
+    assert_eq!(&ab2[4..6], &b[4..6]);
+
+    let text = std::fs::read_to_string(dir.path().join("ranking.csv")).unwrap();
+    let parsed = parse_ranking(&text);
+    check_consistent(&parsed, 2, &[]);
+    let factors: std::collections::BTreeSet<&str> = parsed.iter().map(|r| r.0.as_str()).collect();
+    assert_eq!(
+        factors.into_iter().collect::<Vec<_>>(),
+        ["frictions", "pulse_peak_g"]
+    );
+    assert_eq!(rank_one(&parsed, "head_excursion_m", "ST"), "pulse_peak_g");
+    let st = |f: &str| {
+        parsed
+            .iter()
+            .find(|r| r.0 == f && r.1 == "head_excursion_m" && r.2 == "ST")
+            .unwrap()
+            .3
+    };
+    assert!(st("pulse_peak_g") > 0.8 && st("frictions") < 0.1, "{text}");
+
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(v["groups"][1]["name"], "frictions");
+    assert_eq!(
+        v["groups"][1]["members"],
+        serde_json::json!(["mu_backrest", "mu_seat"])
+    );
+    let (_, again) = ranking::rank_dir(dir.path(), None, None).unwrap();
+    assert_eq!(ranking::ranking_csv(&again), text);
+    check_report(dir.path(), true);
+
+    // Morris: one step per group.
+    let s = study(&(dominant_pulse("morris", 8, "") + groups));
+    let dir = tempfile::tempdir().unwrap();
+    let r = ranking::run_ranking(&s, &opts(dir.path(), 2), &|_, _| {}).unwrap();
+    assert_eq!(r.scenarios, 8 * 3);
+    let text = std::fs::read_to_string(dir.path().join("ranking.csv")).unwrap();
+    assert_eq!(
+        rank_one(&parse_ranking(&text), "head_excursion_m", "mu_star"),
+        "pulse_peak_g"
+    );
+    assert!(
+        text.contains("frictions,head_excursion_m,mu_star,"),
+        "{text}"
+    );
+
+    // Groups are checked against [vary] like `sa` space files.
+    let bad = dominant_pulse("saltelli", 8, "")
+        + "\n[groups]\nfrictions = [\"mu_backrest\", \"mu_set\"]\n";
+    let e = Study::from_toml_str(&bad, "g.toml", Path::new("."), "g")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("groups.frictions[1]") && e.contains("did you mean `mu_seat`"),
+        "{e}"
+    );
+    // An ordinary study accepts them with a warning that they are not used.
+    let s = study(&(dominant_pulse("sobol", 8, "") + groups));
+    assert!(
+        s.warnings
+            .iter()
+            .any(|w| w.contains("[groups] is not used")),
+        "{:?}",
+        s.warnings
+    );
+}

@@ -318,6 +318,49 @@ impl RunInfo {
         }
         let mut space = Space::new(factors);
         space.source = source.to_string();
+        // Ranking runs record the groups their design moved together (a
+        // summary.json without them: every factor its own group).
+        if let Some(groups) = v.get("groups").and_then(Value::as_array) {
+            let mut parsed = Vec::new();
+            let mut seen = vec![false; space.k()];
+            for (g, item) in groups.iter().enumerate() {
+                let field = format!("groups[{g}]");
+                let name = item
+                    .get("name")
+                    .and_then(Value::as_str)
+                    .ok_or_else(|| missing(&format!("{field}.name"), "a string"))?;
+                let names = item
+                    .get("members")
+                    .and_then(Value::as_array)
+                    .filter(|a| !a.is_empty())
+                    .ok_or_else(|| missing(&format!("{field}.members"), "a non-empty array"))?;
+                let mut members = Vec::new();
+                for m in names {
+                    let i = m
+                        .as_str()
+                        .and_then(|m| space.factors.iter().position(|f| f.name == m))
+                        .filter(|&i| !seen[i])
+                        .ok_or_else(|| {
+                            missing(
+                                &format!("{field}.members"),
+                                "names of varied parameters, each in one group",
+                            )
+                        })?;
+                    seen[i] = true;
+                    members.push(i);
+                }
+                members.sort_unstable();
+                parsed.push(crate::sensitivity::Group {
+                    name: name.to_string(),
+                    members,
+                });
+            }
+            if seen.iter().any(|s| !s) {
+                return Err(missing("groups", "a grouping of every varied parameter"));
+            }
+            parsed.sort_by_key(|g| g.members[0]);
+            space.groups = parsed;
+        }
         let outputs = v
             .get("outputs")
             .and_then(Value::as_array)
@@ -561,6 +604,9 @@ pub fn compute_ranking(
     let resamples = design.map_or(RESAMPLES, |d| d.resamples);
     let boot_seed = design.map_or(info.seed, |d| d.bootstrap_seed);
     let factors: Vec<String> = info.space.factors.iter().map(|f| f.name.clone()).collect();
+    // The designs' estimators rank groups (each factor its own when the run
+    // has no [groups]); the regression methods rank factors.
+    let groups = info.space.group_names();
     let space = &info.space;
     match method {
         Method::Sobol => {
@@ -580,7 +626,7 @@ pub fn compute_ranking(
                 .enumerate()
                 .map(|(o, reps)| {
                     let indices = sobol::sobol_indices(reps, &opts)
-                        .map(|ix| sobol_sets(&factors, &ix, t.second_order))
+                        .map(|ix| sobol_sets(&groups, &ix, t.second_order))
                         .map_err(|e| e.to_string());
                     let convergence = if indices.is_ok() {
                         prefixes(t.n, CONVERGENCE_START)
@@ -612,7 +658,7 @@ pub fn compute_ranking(
             let m = t.replicates.len();
             Ok(Ranking {
                 method,
-                factors,
+                factors: groups,
                 outputs: out,
                 unit: "base rows",
                 intervals: if m >= 2 {
@@ -645,7 +691,7 @@ pub fn compute_ranking(
                         vec![
                             IndexSet {
                                 name: "mu_star",
-                                labels: factors.clone(),
+                                labels: groups.clone(),
                                 values: m.mu_star.clone(),
                                 ci: (0..g)
                                     .map(|i| around(m.mu_star[i], m.mu_star_ci[i]))
@@ -654,14 +700,14 @@ pub fn compute_ranking(
                             },
                             IndexSet {
                                 name: "sigma",
-                                labels: factors.clone(),
+                                labels: groups.clone(),
                                 values: m.sigma.clone(),
                                 ci: (0..g).map(|i| around(m.sigma[i], m.sigma_ci[i])).collect(),
                                 signed: false,
                             },
                             IndexSet {
                                 name: "mu",
-                                labels: factors.clone(),
+                                labels: groups.clone(),
                                 values: m.mu.clone(),
                                 ci: (0..g).map(|i| around(m.mu[i], m.mu_ci[i])).collect(),
                                 signed: true,
@@ -708,7 +754,7 @@ pub fn compute_ranking(
                 .collect();
             Ok(Ranking {
                 method,
-                factors,
+                factors: groups,
                 outputs: out,
                 unit: "trajectories",
                 intervals: format!(
@@ -1080,7 +1126,7 @@ fn run_into<T: Real>(
     let threads = pool.current_num_threads();
     let tables = RunTables::<T>::of(study);
     let k = study.dims();
-    let members: Vec<Vec<usize>> = (0..k).map(|i| vec![i]).collect();
+    let members = study.group_members();
     let (status_col, ok_code) = status_ok(study.output_specs());
     let mut out_cols = study.outputs.clone();
     for &o in study.rank_outputs.iter().chain([&status_col]) {
@@ -1240,7 +1286,7 @@ fn run_into<T: Real>(
                 .map_err(|_| cmd_err("--samples", "too many trajectories".into()))?;
             let d = MorrisDesign::new(k, members.clone(), set.levels, r, seed, None)
                 .map_err(|m| Error::input(&study.source, "study.levels", m))?;
-            let steps = k + 1;
+            let steps = d.groups() + 1;
             let most = (r * steps) as u64;
             w.write_all(cols.header(&["trajectory", "step"], study).as_bytes())
                 .map_err(&werr)?;
@@ -1434,6 +1480,14 @@ fn summary_json(
         "sampler": study.sampler_name(),
         "outputs": cols.outputs.iter().map(|&o| study.output_specs()[o].name).collect::<Vec<_>>(),
         "varied": varied,
+        "groups": study
+            .factor_groups()
+            .into_iter()
+            .map(|(name, m)| json!({
+                "name": name,
+                "members": m.iter().map(|&i| study.varied[i].name).collect::<Vec<_>>(),
+            }))
+            .collect::<Vec<_>>(),
         "fixed": fixed,
         "summary": summary,
         "ranking": info.to_json(),
