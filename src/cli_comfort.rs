@@ -13,7 +13,9 @@ use clap::{Args, Subcommand, ValueEnum};
 use serde_json::{Value, json};
 
 use chairsim::comfort::annoyance::{Annoyance, PERCEPTIBLE_LIMIT, TOLERANCE_LIMIT};
-use chairsim::comfort::iso2631::evaluate_with;
+use chairsim::comfort::iso2631::{
+    AxisFactors, ComfortSite, HEALTH_SEATED, comfort_classes, evaluate_with, total_value,
+};
 use chairsim::comfort::{Weighting, WeightingFilter};
 use chairsim::error::Error;
 
@@ -29,6 +31,73 @@ pub enum ComfortCommand {
     Annoyance(AnnoyanceArgs),
     /// ISO 2631-1 weighted RMS, VDV and MTVV of each column of a signal CSV, as JSON.
     Weigh(WeighArgs),
+    /// ISO 2631-1 total value a_v of an x/y/z signal (each axis weighted as the
+    /// site requires), its comfort class (seed 001 Table 1) and annoyance rate.
+    Total(TotalArgs),
+    /// The static stability limits (seed 001 §2, corrected) of a ride study's
+    /// nominal chair and occupant, as JSON.
+    Limits(LimitsArgs),
+}
+
+/// Which direction factors and weightings a total value uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Site {
+    /// Health, seated (ISO 2631-1 §7.2): Wd, Wd, Wk, k = 1.4, 1.4, 1 (what seed 001 applies to chest and head).
+    Health,
+    /// Comfort, seat surface (§8.2): Wd, Wd, Wk, k = 1, 1, 1.
+    Seat,
+    /// Comfort, backrest (§8.2): Wc, Wd, Wd, k = 0.8, 0.5, 0.4.
+    Backrest,
+    /// Comfort, feet (§8.2): Wk, Wk, Wk, k = 0.25, 0.25, 0.4.
+    Feet,
+}
+
+impl Site {
+    fn factors(self) -> AxisFactors {
+        match self {
+            Site::Health => HEALTH_SEATED,
+            Site::Seat => ComfortSite::Seat.factors(),
+            Site::Backrest => ComfortSite::Backrest.factors(),
+            Site::Feet => ComfortSite::Feet.factors(),
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Site::Health => "health",
+            Site::Seat => "seat",
+            Site::Backrest => "backrest",
+            Site::Feet => "feet",
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct TotalArgs {
+    /// CSV with a `time_s` column (uniform sampling) and acceleration columns in m/s².
+    pub signal: PathBuf,
+    /// The fore-aft (x) acceleration column.
+    #[arg(long, value_name = "NAME")]
+    pub x: String,
+    /// The lateral (y) acceleration column.
+    #[arg(long, value_name = "NAME")]
+    pub y: String,
+    /// The vertical (z) acceleration column.
+    #[arg(long, value_name = "NAME")]
+    pub z: String,
+    /// Direction factors and weightings.
+    #[arg(long, value_enum, default_value_t = Site::Health)]
+    pub site: Site,
+}
+
+#[derive(Debug, Args)]
+pub struct LimitsArgs {
+    /// A ride study (`model = "ride"`) whose nominal chair to use (varied
+    /// parameters at their medians); without one, the ride defaults.
+    pub study: Option<PathBuf>,
+    /// Set a ride parameter (repeatable), e.g. --set seat_x_m=0.1.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -75,6 +144,8 @@ pub fn run(args: ComfortArgs) -> Result<ExitCode> {
     let v = match args.command {
         ComfortCommand::Annoyance(a) => annoyance_json(&a)?,
         ComfortCommand::Weigh(a) => weigh_json(&a)?,
+        ComfortCommand::Total(a) => total_json(&a)?,
+        ComfortCommand::Limits(a) => limits_json(&a)?,
     };
     let mut out = std::io::stdout().lock();
     serde_json::to_writer_pretty(&mut out, &v)?;
@@ -294,5 +365,99 @@ fn weigh_json(args: &WeighArgs) -> Result<Value> {
         "duration_s": signal.samples as f64 / signal.sample_rate_hz,
         "units": { "rms": "m/s2", "weighted_rms": "m/s2", "vdv": "m/s1.75", "mtvv": "m/s2", "peak_weighted": "m/s2" },
         "columns": columns,
+    }))
+}
+
+const AXES: [&str; 3] = ["x", "y", "z"];
+
+fn total_json(args: &TotalArgs) -> Result<Value> {
+    let file_name = args.signal.display().to_string();
+    let signal = load_signal(&args.signal)?;
+    let factors = args.site.factors();
+    let names: Vec<&str> = signal.columns.iter().map(|(n, _)| n.as_str()).collect();
+    let mut axes = Vec::new();
+    let mut a_w = [0.0; 3];
+    for (i, (flag, name)) in [("--x", &args.x), ("--y", &args.y), ("--z", &args.z)]
+        .into_iter()
+        .enumerate()
+    {
+        let Some((_, x)) = signal.columns.iter().find(|(n, _)| n == name) else {
+            return Err(Error::input(
+                &file_name,
+                flag,
+                format!("no column `{name}` (allowed: {})", names.join(", ")),
+            )
+            .into());
+        };
+        let weighting = factors.weightings[i];
+        let filter = WeightingFilter::new(weighting, signal.sample_rate_hz)
+            .map_err(|e| Error::input(&file_name, "time_s", e.to_string()))?;
+        let e = evaluate_with(&filter, x);
+        a_w[i] = e.weighted_rms;
+        axes.push(json!({
+            "axis": AXES[i],
+            "column": name,
+            "weighting": weighting.name(),
+            "k": factors.k[i],
+            "weighted_rms": e.weighted_rms,
+            "vdv": e.vdv,
+            "mtvv": e.mtvv,
+        }));
+    }
+    let a_v = total_value(a_w, &factors);
+    let classes: Vec<&str> = comfort_classes(a_v).iter().map(|c| c.label()).collect();
+    Ok(json!({
+        "file": file_name,
+        "site": args.site.name(),
+        "sample_rate_hz": signal.sample_rate_hz,
+        "samples": signal.samples,
+        "axes": axes,
+        "total_value": a_v,
+        // Seed 001 Table 1; where two ranges overlap both classes are listed.
+        "comfort_classes": classes,
+        "annoyance_percent": 100.0 * Annoyance::SEED_001.rate(a_v),
+        "units": { "weighted_rms": "m/s2", "vdv": "m/s1.75", "mtvv": "m/s2", "total_value": "m/s2" },
+    }))
+}
+
+fn limits_json(args: &LimitsArgs) -> Result<Value> {
+    use chairsim::ride::{self, RideSetup};
+    use chairsim::study::{Model, Study};
+    let mut study = match &args.study {
+        Some(path) => Study::from_file(path)?,
+        None => Study::from_defaults_for(Model::Ride),
+    };
+    if study.model != Model::Ride {
+        return Err(Error::input(
+            &study.source,
+            "study.model",
+            "the stability limits are the ride model's; use a study with model = \"ride\"",
+        )
+        .into());
+    }
+    study.apply_overrides(args.set.iter().map(String::as_str))?;
+    for w in &study.warnings {
+        eprintln!("warning: {w}");
+    }
+    let p = study.ride_nominal();
+    let setup = RideSetup::new(&p, &study.ride_tables);
+    let lim = ride::limits(&p, &setup);
+    let deg = |r: f64| r.to_degrees();
+    Ok(json!({
+        "study": study.name,
+        "combined_cg": {
+            "ahead_of_rear_axle_m": setup.cg[0],
+            "above_ground_m": setup.cg[2],
+            "mass_kg": setup.total_mass,
+        },
+        "wheelbase_m": p.wheelbase_m,
+        "limits_deg": {
+            "roll": deg(lim.roll),
+            "pitch_up": deg(lim.pitch_up),
+            "pitch_down": deg(lim.pitch_down),
+            "slip_up": deg(lim.slip_up),
+            "slip_down": deg(lim.slip_down),
+        },
+        "formulas": "docs/ride.md §5 (seed 001 §2 re-derived; corrections beside the printed forms)",
     }))
 }

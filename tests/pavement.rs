@@ -346,3 +346,75 @@ fn the_gpu_backend_is_refused_for_ride_studies_until_it_runs_them() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--backend"));
     assert!(!d.join("g").exists());
 }
+
+/// `comfort total` on a simulated trace (the weightings applied to the
+/// whole record at the trace's rate) gives the a_v the model weighted in
+/// its step, and `comfort limits` the limits the run reports.
+#[test]
+fn comfort_total_and_limits_agree_with_the_ride_outputs() {
+    let dir = sandbox();
+    let d = dir.path();
+    let out = cmd(d)
+        .args(["simulate", "--model", "ride", "--trace", "t.csv"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let sim: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for site in ["head", "chest"] {
+        let out = cmd(d)
+            .args(["comfort", "total", "t.csv"])
+            .args(["--x", &format!("{site}_ax_mps2")])
+            .args(["--y", &format!("{site}_ay_mps2")])
+            .args(["--z", &format!("{site}_az_mps2")])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let (total, model) = (
+            v["total_value"].as_f64().unwrap(),
+            sim[format!("{site}_av")].as_f64().unwrap(),
+        );
+        println!("{site}: comfort total {total:.5}, model {model:.5}");
+        assert!(
+            (total - model).abs() <= 2e-3 * model,
+            "{site}: {total} vs {model}"
+        );
+        assert_eq!(v["comfort_classes"][0], sim["comfort_class"]);
+    }
+    let out = cmd(d).args(["comfort", "limits"]).output().unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for (limit, output) in [
+        ("roll", "roll_limit_deg"),
+        ("pitch_up", "pitch_limit_up_deg"),
+        ("pitch_down", "pitch_limit_down_deg"),
+        ("slip_up", "slip_angle_up_deg"),
+        ("slip_down", "slip_angle_down_deg"),
+    ] {
+        let (a, b) = (
+            v["limits_deg"][limit].as_f64().unwrap(),
+            sim[output].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() < 1e-9, "{limit}: {a} vs {b}");
+    }
+    // Moving the occupant forward lowers the forward-tip limit.
+    let out = cmd(d)
+        .args(["comfort", "limits", "--set", "seat_x_m=0.25"])
+        .output()
+        .unwrap();
+    let w: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(w["limits_deg"]["pitch_down"].as_f64() < v["limits_deg"]["pitch_down"].as_f64());
+    // A missing column names the flag.
+    let out = cmd(d)
+        .args([
+            "comfort", "total", "t.csv", "--x", "nope", "--y", "a", "--z", "b",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--x"));
+}
