@@ -16,6 +16,7 @@
 //! second_order = false      # saltelli: add the BA blocks for S2 (default false)
 //! target_ci = 0.05          # saltelli: stop doubling N once every ST half-width ≤ this
 //! levels = 4                # morris: grid levels (even, default 4)
+//! candidates = 500          # morris: draw this many trajectories, keep the `samples` most spread
 //! rank_outputs = ["head_excursion_m"]         # default head and knee excursion, impact speed
 //!
 //! [fixed]                   # parameter = value (number, true/false, choice label, CSV path)
@@ -141,6 +142,9 @@ pub struct SaltelliSettings {
 pub struct MorrisSettings {
     /// Grid levels p (even): each step moves a factor by p / (2(p − 1)).
     pub levels: u32,
+    /// Campolongo et al. (2007) spread optimisation: draw this many
+    /// trajectories and keep the `samples` most spread; `None`: no selection.
+    pub candidates: Option<u64>,
 }
 
 /// Default independent scrambles of a Saltelli study. Eight: the interval's
@@ -1068,6 +1072,7 @@ struct RawStudy {
     second_order: Option<toml::Value>,
     target_ci: Option<toml::Value>,
     levels: Option<toml::Value>,
+    candidates: Option<toml::Value>,
     rank_outputs: Option<toml::Value>,
     #[serde(flatten)]
     other: Ordered,
@@ -1085,6 +1090,7 @@ const STUDY_KEYS: &[&str] = &[
     "second_order",
     "target_ci",
     "levels",
+    "candidates",
     "rank_outputs",
 ];
 const MODELS: &[&str] = &["crash", "ride"];
@@ -1397,6 +1403,7 @@ impl Cx<'_> {
                     Sampler::Random,
                     Design::Morris(MorrisSettings {
                         levels: DEFAULT_MORRIS_LEVELS,
+                        candidates: None,
                     }),
                 ),
                 _ => match name.parse::<Sampler>() {
@@ -1496,6 +1503,7 @@ impl Cx<'_> {
         only("second_order", &s.second_order, "\"saltelli\"")?;
         only("target_ci", &s.target_ci, "\"saltelli\"")?;
         only("levels", &s.levels, "\"morris\"")?;
+        only("candidates", &s.candidates, "\"morris\"")?;
         if s.rank_outputs.is_some() && !study.is_ranking() {
             return Err(self.err(
                 "study.rank_outputs",
@@ -1553,6 +1561,23 @@ impl Cx<'_> {
                                 "study.levels",
                                 format!(
                                     "expected an even whole number from 2 to 1024 (so that a step of p/(2(p − 1)) stays on the grid), found {}",
+                                    type_name(v)
+                                ),
+                            ));
+                        }
+                    };
+                }
+                if let Some(v) = &s.candidates {
+                    let samples = study.samples;
+                    set.candidates = match v {
+                        toml::Value::Integer(n) if *n as u64 >= samples && *n <= 100_000 => {
+                            Some(*n as u64)
+                        }
+                        _ => {
+                            return Err(self.err(
+                                "study.candidates",
+                                format!(
+                                    "expected a whole number of candidate trajectories from samples ({samples}) to 100000, found {}",
                                     type_name(v)
                                 ),
                             ));

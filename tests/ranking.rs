@@ -543,3 +543,49 @@ fn grouped_factors_are_moved_and_ranked_together() {
         s.warnings
     );
 }
+
+/// `candidates`: the Morris design keeps the most spread of that many
+/// trajectories (Campolongo et al. 2007), a different and more spread
+/// design than the first `samples` drawn; fewer candidates than
+/// trajectories is an error naming the key.
+#[test]
+fn morris_studies_may_select_spread_trajectories() {
+    let run = |extra: &str| {
+        let s = study(&dominant_pulse("morris", 6, extra));
+        let dir = tempfile::tempdir().unwrap();
+        ranking::run_ranking(&s, &opts(dir.path(), 2), &|_, _| {}).unwrap();
+        let csv = std::fs::read_to_string(dir.path().join("scenarios.csv")).unwrap();
+        // The start of each trajectory (step 0), as the unit point's levels.
+        csv.lines()
+            .skip(1)
+            .filter(|l| l.split(',').nth(1) == Some("0"))
+            .map(|l| l.split(',').skip(2).take(3).collect::<Vec<_>>().join(","))
+            .collect::<Vec<_>>()
+    };
+    let plain = run("");
+    let spread = run("candidates = 60");
+    assert_eq!(plain.len(), 6);
+    assert_eq!(spread.len(), 6);
+    assert_ne!(plain, spread);
+    let e = Study::from_toml_str(
+        &dominant_pulse("morris", 6, "candidates = 3"),
+        "m.toml",
+        Path::new("."),
+        "m",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("study.candidates"), "{e}");
+    let e = Study::from_toml_str(
+        &dominant_pulse("saltelli", 6, "candidates = 30"),
+        "m.toml",
+        Path::new("."),
+        "m",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("study.candidates") && e.contains("morris"),
+        "{e}"
+    );
+}

@@ -1284,8 +1284,16 @@ fn run_into<T: Real>(
         Design::Morris(set) => {
             let r = usize::try_from(n_max)
                 .map_err(|_| cmd_err("--samples", "too many trajectories".into()))?;
-            let d = MorrisDesign::new(k, members.clone(), set.levels, r, seed, None)
-                .map_err(|m| Error::input(&study.source, "study.levels", m))?;
+            let candidates = set.candidates.map(|c| c as usize);
+            let d = MorrisDesign::new(k, members.clone(), set.levels, r, seed, candidates)
+                .map_err(|m| {
+                    let field = if m.contains("candidate") {
+                        "study.candidates"
+                    } else {
+                        "study.levels"
+                    };
+                    Error::input(&study.source, field, m)
+                })?;
             let steps = d.groups() + 1;
             let most = (r * steps) as u64;
             w.write_all(cols.header(&["trajectory", "step"], study).as_bytes())
