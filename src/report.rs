@@ -370,8 +370,17 @@ fn study_section(h: &mut String, s: &Value) {
 }
 
 fn probability_section(h: &mut String, s: &Value) -> Result<()> {
+    let ride = s.get("model").and_then(Value::as_str) == Some("ride");
+    let (title, events): (&str, &[&str]) = if ride {
+        ("Wheel lift-off", &["lift_off"])
+    } else {
+        (
+            "Contact, tipping and ejection",
+            &["contact", "tipped", "ejected"],
+        )
+    };
     let mut items = Vec::new();
-    for name in ["contact", "tipped", "ejected"] {
+    for &name in events {
         let Some(o) = s.pointer(&format!("/summary/{name}")) else {
             continue;
         };
@@ -379,9 +388,14 @@ fn probability_section(h: &mut String, s: &Value) -> Result<()> {
         let n = o.get("n").and_then(Value::as_u64).unwrap_or(0);
         items.push((name, g("probability"), g("ci_low"), g("ci_high"), n));
     }
-    h.push_str("<h2>Contact, tipping and ejection</h2>\n");
+    let _ = writeln!(h, "<h2>{title}</h2>");
     if items.is_empty() {
-        h.push_str("<p class=\"note\">The run recorded none of <code>contact</code>, <code>tipped</code>, <code>ejected</code>.</p>\n");
+        let names: Vec<String> = events.iter().map(|e| format!("<code>{e}</code>")).collect();
+        let _ = writeln!(
+            h,
+            "<p class=\"note\">The run recorded none of {}.</p>",
+            names.join(", ")
+        );
     } else {
         h.push_str("<div class=\"cols\"><table><tr><th>event</th><th>probability</th><th>95 % interval (Wilson)</th><th>scenarios</th></tr>\n");
         for (name, p, lo, hi, n) in &items {
@@ -416,21 +430,23 @@ fn probability_section(h: &mut String, s: &Value) -> Result<()> {
             parts.join(", ")
         );
     }
-    if let Some(c) = s
-        .pointer("/summary/contact_part_counts")
-        .and_then(Value::as_object)
-    {
+    for (key, what) in [
+        ("contact_part_counts", "First contact by part"),
+        ("comfort_class_counts", "Comfort class (seed 001 Table 1)"),
+    ] {
+        let Some(c) = s
+            .pointer(&format!("/summary/{key}"))
+            .and_then(Value::as_object)
+        else {
+            continue;
+        };
         let parts: Vec<String> = c
             .iter()
             .filter(|(_, v)| v.as_u64().unwrap_or(0) > 0)
             .map(|(k, v)| format!("{} {}", esc(k), json_text(v)))
             .collect();
         if !parts.is_empty() {
-            let _ = writeln!(
-                h,
-                "<p class=\"note\">First contact by part: {}.</p>",
-                parts.join(", ")
-            );
+            let _ = writeln!(h, "<p class=\"note\">{what}: {}.</p>", parts.join(", "));
         }
     }
     Ok(())
@@ -482,11 +498,29 @@ fn distribution_section(
         );
     }
     h.push_str("</table>\n<div class=\"grid\">\n");
+    let mut constant = Vec::new();
     for o in &real {
         let Some(values) = cols.get(o) else { continue };
+        // A constant output (a symmetric road's lateral signals) has no
+        // distribution to draw.
+        let finite = values.iter().filter(|v| v.is_finite());
+        let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+        if lo == hi {
+            constant.push(format!("<code>{}</code> = {}", esc(o), fmt(lo)));
+            continue;
+        }
         h.push_str(&figure(histogram_svg(o, &axis_label(o), &values, 30)?));
     }
     h.push_str("</div>\n");
+    if !constant.is_empty() {
+        let _ = writeln!(
+            h,
+            "<p class=\"note\">Constant over the run (no histogram): {}.</p>",
+            constant.join(", ")
+        );
+    }
     Ok(())
 }
 

@@ -176,7 +176,11 @@ fn cli_runs_simulates_and_ranks_ride_studies() {
         stderr.contains("head_av") && stderr.contains("P(lift_off)"),
         "{stderr}"
     );
-    assert!(d.join("mc/scenarios.csv").is_file() && d.join("mc/report.html").is_file());
+    assert!(d.join("mc/scenarios.csv").is_file());
+    // The report shows the ride model's event and classes, not the crash's.
+    let report = std::fs::read_to_string(d.join("mc/report.html")).unwrap();
+    assert!(report.contains("Wheel lift-off") && report.contains("Comfort class"));
+    assert!(!report.contains("Contact, tipping"));
 
     // `rank` on a Monte Carlo ride run ranks head and chest a_v by default.
     let out = cmd(d)
