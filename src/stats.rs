@@ -11,7 +11,15 @@
 //! or the merge order). The floating-point moments (mean, sd) merge by Chan et
 //! al.'s formula, which is deterministic for a fixed chunking and merge order
 //! but may differ from a single sequential pass in the last few bits.
+//!
+//! Saved state: [`StudySummary::to_saved`] and [`StudySummary::from_saved`]
+//! turn a summary into serde data and back exactly (every f64 bit for bit,
+//! non-finite values included; serde_json's `float_roundtrip` parser reads
+//! back the shortest text it writes as the same f64). Shard sidecars and
+//! run checkpoints store summaries this way, so that a summary folded from
+//! saved pieces equals the one a single run folds.
 
+use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value, json};
 
 use crate::model::CRASH_OUTPUTS;
@@ -31,13 +39,60 @@ pub const SUMMARY_RULE: &str = "statistics over status = ok scenarios";
 ///
 /// Welford's update avoids the cancellation of the naive Σx² − (Σx)²/n when
 /// the mean is large compared with the spread.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunningMoments {
     pub count: u64,
+    #[serde(with = "exact_f64")]
     pub mean: f64,
+    #[serde(with = "exact_f64")]
     pub m2: f64,
+    /// +∞ while empty.
+    #[serde(with = "exact_f64")]
     pub min: f64,
+    /// −∞ while empty.
+    #[serde(with = "exact_f64")]
     pub max: f64,
+}
+
+/// Serde for an f64 that must come back bit for bit: a JSON number when
+/// finite (shortest text, read back exactly), else `"inf"`, `"-inf"` or
+/// `"NaN"` (JSON has no non-finite numbers; serde_json would write null).
+pub(crate) mod exact_f64 {
+    use serde::de::Error as _;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        if x.is_finite() {
+            s.serialize_f64(*x)
+        } else if x.is_nan() {
+            s.serialize_str("NaN")
+        } else if *x > 0.0 {
+            s.serialize_str("inf")
+        } else {
+            s.serialize_str("-inf")
+        }
+    }
+
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum Repr {
+        Number(f64),
+        Text(String),
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        match Repr::deserialize(d)? {
+            Repr::Number(x) => Ok(x),
+            Repr::Text(t) => match t.as_str() {
+                "inf" => Ok(f64::INFINITY),
+                "-inf" => Ok(f64::NEG_INFINITY),
+                "NaN" => Ok(f64::NAN),
+                _ => Err(D::Error::custom(format!(
+                    "expected a number, \"inf\", \"-inf\" or \"NaN\", found \"{t}\""
+                ))),
+            },
+        }
+    }
 }
 
 impl Default for RunningMoments {
@@ -148,7 +203,7 @@ pub const SKETCH_MAX_BUCKETS: usize = 8192;
 /// One sign's logarithmic buckets: `counts[i]` counts the values whose
 /// bucket key is `offset + i`. Kept canonical (empty, or both end counts
 /// non-zero) so that equal contents compare equal.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 struct BucketStore {
     offset: i64,
     counts: Vec<u64>,
@@ -211,6 +266,26 @@ impl BucketStore {
         self.counts[(key - self.offset) as usize] += n;
     }
 
+    /// Why a store read back from saved state is not one that `add` and
+    /// `merge` could have made (they rely on its shape), if it is not.
+    fn check(&self) -> Result<(), String> {
+        if self.counts.len() > SKETCH_MAX_BUCKETS {
+            return Err(format!(
+                "{} buckets (at most {SKETCH_MAX_BUCKETS})",
+                self.counts.len()
+            ));
+        }
+        if let (Some(&first), Some(&last)) = (self.counts.first(), self.counts.last())
+            && (first == 0 || last == 0)
+        {
+            return Err("a bucket store ends in an empty bucket".into());
+        }
+        if self.offset.checked_add(self.counts.len() as i64).is_none() {
+            return Err("bucket offset out of range".into());
+        }
+        Ok(())
+    }
+
     fn merge(&mut self, other: &Self) {
         if other.counts.is_empty() {
             return;
@@ -258,13 +333,15 @@ fn sketch_value(key: i64) -> f64 {
 ///
 /// [`QuantileSketch::merge`] is commutative and associative and gives exactly
 /// (`==`) the sketch of inserting all values into one sketch.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct QuantileSketch {
     positive: BucketStore,
     negative: BucketStore,
     zeros: u64,
     count: u64,
+    #[serde(with = "exact_f64")]
     min: f64,
+    #[serde(with = "exact_f64")]
     max: f64,
 }
 
@@ -321,6 +398,20 @@ impl QuantileSketch {
         self.count
     }
 
+    /// Why a sketch read back from saved state is inconsistent, if it is.
+    fn check(&self) -> Result<(), String> {
+        self.positive.check()?;
+        self.negative.check()?;
+        let stored = self.positive.total() + self.negative.total() + self.zeros;
+        if stored != self.count {
+            return Err(format!(
+                "sketch count {} but {stored} values in its buckets",
+                self.count
+            ));
+        }
+        Ok(())
+    }
+
     /// Buckets in use (both signs), bounded by 2 × [`SKETCH_MAX_BUCKETS`].
     pub fn bucket_count(&self) -> usize {
         self.positive.counts.len() + self.negative.counts.len()
@@ -373,7 +464,7 @@ impl QuantileSketch {
 // ---------------------------------------------------------------------------
 
 /// Count of trues out of n.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Proportion {
     pub successes: u64,
     pub n: u64,
@@ -495,7 +586,7 @@ impl LabelCounts {
 /// Non-finite values are counted in `nonfinite` and excluded from everything
 /// else, never averaged. `proportion` counts non-zero values as true; it is
 /// kept for every output (two counters) but only reported for booleans.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct OutputSummary {
     pub moments: RunningMoments,
     pub sketch: QuantileSketch,
@@ -563,6 +654,30 @@ pub enum OutputStat {
     Label(LabelCounts),
 }
 
+/// A [`StudySummary`] as serde data ([`StudySummary::to_saved`]).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SavedSummary {
+    pub n_scenarios: u64,
+    pub n_ok: u64,
+    /// One per output, in registry order.
+    pub outputs: Vec<SavedOutput>,
+}
+
+/// One output of a [`SavedSummary`].
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SavedOutput {
+    pub name: String,
+    pub stat: SavedStat,
+}
+
+/// The accumulator of a [`SavedOutput`].
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SavedStat {
+    Numeric(OutputSummary),
+    Label { counts: Vec<u64>, invalid: u64 },
+}
+
 /// Summary of a whole study: one accumulator per output in registry order.
 ///
 /// Rule: `status` is counted over **all** scenarios; every other output
@@ -586,6 +701,21 @@ pub struct StudySummary {
     pub n_scenarios: u64,
     /// Rows with status `ok` (all rows when the registry has no status).
     pub n_ok: u64,
+}
+
+/// Equal registries (by output name) and equal accumulators, f64 by `==`.
+impl PartialEq for StudySummary {
+    fn eq(&self, other: &Self) -> bool {
+        self.specs.len() == other.specs.len()
+            && self
+                .specs
+                .iter()
+                .zip(other.specs)
+                .all(|(a, b)| a.name == b.name)
+            && self.outputs == other.outputs
+            && self.n_scenarios == other.n_scenarios
+            && self.n_ok == other.n_ok
+    }
 }
 
 impl Default for StudySummary {
@@ -712,6 +842,74 @@ impl StudySummary {
     /// Status counts over all scenarios.
     pub fn status_counts(&self) -> Option<&LabelCounts> {
         self.label_counts("status")
+    }
+
+    /// The summary as serde data: [`StudySummary::from_saved`] turns it back
+    /// into an equal summary, every f64 bit for bit.
+    pub fn to_saved(&self) -> SavedSummary {
+        SavedSummary {
+            n_scenarios: self.n_scenarios,
+            n_ok: self.n_ok,
+            outputs: self
+                .specs
+                .iter()
+                .zip(&self.outputs)
+                .map(|(spec, stat)| SavedOutput {
+                    name: spec.name.to_string(),
+                    stat: match stat {
+                        OutputStat::Numeric(s) => SavedStat::Numeric(s.clone()),
+                        OutputStat::Label(c) => SavedStat::Label {
+                            counts: c.counts.clone(),
+                            invalid: c.invalid,
+                        },
+                    },
+                })
+                .collect(),
+        }
+    }
+
+    /// A summary of rows in `specs` order from [`StudySummary::to_saved`]'s
+    /// data, or why the data is not a summary of that registry.
+    pub fn from_saved(specs: &'static [OutputSpec], saved: SavedSummary) -> Result<Self, String> {
+        let mut s = Self::for_outputs(specs);
+        if saved.outputs.len() != specs.len() {
+            return Err(format!(
+                "{} outputs saved, the registry has {}",
+                saved.outputs.len(),
+                specs.len()
+            ));
+        }
+        for ((spec, stat), out) in specs.iter().zip(&mut s.outputs).zip(saved.outputs) {
+            if out.name != spec.name {
+                return Err(format!(
+                    "output `{}` saved where the registry has `{}`",
+                    out.name, spec.name
+                ));
+            }
+            match (stat, out.stat) {
+                (OutputStat::Numeric(a), SavedStat::Numeric(b)) => {
+                    b.sketch
+                        .check()
+                        .map_err(|e| format!("output `{}`: {e}", spec.name))?;
+                    *a = b;
+                }
+                (OutputStat::Label(a), SavedStat::Label { counts, invalid })
+                    if counts.len() == a.labels.len() =>
+                {
+                    a.counts = counts;
+                    a.invalid = invalid;
+                }
+                _ => {
+                    return Err(format!(
+                        "output `{}`: saved statistics of another kind",
+                        spec.name
+                    ));
+                }
+            }
+        }
+        s.n_scenarios = saved.n_scenarios;
+        s.n_ok = saved.n_ok;
+        Ok(s)
     }
 
     /// `{"rule", "n_scenarios", "n_ok", <output>: {…, "unit"}, …,
@@ -1090,6 +1288,67 @@ mod tests {
                 ] {
                     assert!(o.get(key).is_some(), "{}.{key}", spec.name);
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn saved_summaries_read_back_bit_for_bit() {
+        let mut r = Rng(11);
+        let mut whole = StudySummary::new();
+        for i in 0..5_000 {
+            whole.push(&row(i, &mut r));
+        }
+        // An untouched summary too: empty moments hold ±∞, sketches nothing.
+        for s in [whole, StudySummary::new()] {
+            let text = serde_json::to_string(&s.to_saved()).unwrap();
+            let saved: SavedSummary = serde_json::from_str(&text).unwrap();
+            let back = StudySummary::from_saved(CRASH_OUTPUTS, saved).unwrap();
+            assert_eq!(back, s);
+            assert_eq!(back.to_json(), s.to_json());
+            for (a, b) in back.outputs.iter().zip(&s.outputs) {
+                if let (OutputStat::Numeric(a), OutputStat::Numeric(b)) = (a, b) {
+                    let m = |x: &RunningMoments| [x.mean, x.m2, x.min, x.max].map(f64::to_bits);
+                    assert_eq!(m(&a.moments), m(&b.moments));
+                }
+            }
+        }
+        // Another registry's data is refused, naming the output.
+        let text = serde_json::to_string(&StudySummary::new().to_saved()).unwrap();
+        let saved: SavedSummary = serde_json::from_str(&text).unwrap();
+        let e = StudySummary::from_saved(crate::ride::RIDE_OUTPUTS, saved).unwrap_err();
+        assert!(
+            e.contains("outputs saved") || e.contains("registry has"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn exact_f64_round_trips_every_kind_of_value() {
+        #[derive(Serialize, Deserialize)]
+        struct W(#[serde(with = "exact_f64")] f64);
+        let mut r = Rng(5);
+        let mut xs: Vec<f64> = (0..200_000).map(|_| f64::from_bits(r.next_u64())).collect();
+        xs.extend([
+            0.0,
+            -0.0,
+            f64::MIN_POSITIVE,
+            f64::MIN_POSITIVE / 3.0,
+            5e-324,
+            f64::MAX,
+            -f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            0.1 + 0.2,
+            1.0 / 3.0,
+        ]);
+        for x in xs {
+            let text = serde_json::to_string(&W(x)).unwrap();
+            let W(y) = serde_json::from_str(&text).unwrap();
+            if x.is_nan() {
+                assert!(y.is_nan(), "{text}");
+            } else {
+                assert_eq!(y.to_bits(), x.to_bits(), "{text}");
             }
         }
     }

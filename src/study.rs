@@ -462,6 +462,33 @@ impl Study {
         }
     }
 
+    /// A fingerprint (16 hex digits) of everything in the validated study
+    /// that decides a run's rows and summary: name, model, sampler and
+    /// design, outputs, every base parameter, every varied distribution and
+    /// the loaded tables. Not the file's path, its warnings, or `samples`
+    /// and `seed` (a run records those after `--samples`/`--seed`). Shard
+    /// sidecars and checkpoints carry it, so that `merge` and `--resume`
+    /// refuse pieces of another study. FNV-1a over the `Debug` text, which
+    /// prints every f64 exactly: stable within one chairsim build (the
+    /// version is checked beside it).
+    pub fn fingerprint(&self) -> String {
+        let mut s = self.clone();
+        s.source.clear();
+        s.warnings.clear();
+        s.samples = 0;
+        s.seed = 0;
+        s.pulse_file = None;
+        s.obstacle_law_file = None;
+        s.profile_file = None;
+        let text = format!("{s:?}");
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in text.bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+        format!("{h:016x}")
+    }
+
     /// Whether the study is a ranking design (saltelli or morris).
     pub fn is_ranking(&self) -> bool {
         self.design != Design::Points
