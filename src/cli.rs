@@ -70,6 +70,17 @@ pub enum Command {
     Comfort(crate::cli_comfort::ComfortArgs),
     /// Global sensitivity analysis: sample designs, analyse any model's outputs.
     Sa(crate::cli_sa::SaArgs),
+    /// Merge the directories of a run's shards (`run --shard I/N`) into one run.
+    ///
+    /// Writes OUT/scenarios.csv, byte for byte the file the unsharded run
+    /// writes, and OUT/summary.json, whose summary, clamp counts and step
+    /// count are the unsharded run's bit for bit (the manifest sums the
+    /// shards' wall times and lists them under `merged_from`), then
+    /// OUT/report.html. The shards may be given in any order but must be of
+    /// one run (same study, samples, seed, precision, engine, shard count)
+    /// and hold each index exactly once; otherwise the message names the
+    /// directory and what is wrong, exit status 2, and nothing is written.
+    Merge(MergeArgs),
     /// Rank the factors of a finished run: writes DIR/ranking.csv and DIR/report.html.
     ///
     /// Recomputes the ranking from DIR/scenarios.csv and DIR/summary.json:
@@ -147,6 +158,31 @@ pub struct RunArgs {
     /// Worker threads [default: one per core].
     #[arg(long, value_name = "N", value_parser = threads_parser())]
     pub threads: Option<usize>,
+    /// Run only slice I of N (0-based, 0 <= I < N) of the study's scenarios:
+    /// whole blocks of 65 536, so N is at most the number of blocks. The
+    /// directory [default: results/<study name>/shard-I-of-N] also gets
+    /// shard.jsonl, and `chairsim merge` joins the N directories into
+    /// exactly the unsharded run's files. Not for saltelli/morris studies.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<chairsim::shard::Shard>,
+    /// Continue the interrupted run in the output directory from its last
+    /// checkpoint (written about once a second), with the same study and
+    /// options: the files come out as an uninterrupted run's. Without
+    /// --resume, a checkpoint left there is ignored and overwritten and the
+    /// run starts from scratch. Not for saltelli/morris studies.
+    #[arg(long)]
+    pub resume: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The shard directories (each written by `run --shard I/N`).
+    #[arg(required = true, value_name = "DIR")]
+    pub dirs: Vec<PathBuf>,
+    /// Directory for the merged scenarios.csv and summary.json (created if
+    /// missing; not one of the shard directories).
+    #[arg(long, value_name = "OUT")]
+    pub out: PathBuf,
 }
 
 #[derive(Debug, Args)]
@@ -211,6 +247,7 @@ fn threads_parser() -> clap::builder::RangedU64ValueParser<usize> {
 pub fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
         Command::Run(a) => run_cmd(a),
+        Command::Merge(a) => merge_cmd(a),
         Command::Simulate(a) => simulate_cmd(a),
         Command::Params(a) => params_cmd(a),
         Command::Bench(a) => bench_cmd(a),
@@ -233,9 +270,13 @@ fn print_warnings(study: &Study) {
 fn run_cmd(args: RunArgs) -> Result<ExitCode> {
     let study = Study::from_file(&args.study)?;
     print_warnings(&study);
-    let out_dir = args
-        .out
-        .unwrap_or_else(|| Path::new("results").join(&study.name));
+    let out_dir = args.out.unwrap_or_else(|| {
+        let dir = Path::new("results").join(&study.name);
+        match args.shard {
+            Some(s) => dir.join(format!("shard-{}-of-{}", s.index, s.count)),
+            None => dir,
+        }
+    });
     let opts = RunOptions {
         out_dir,
         samples: args.samples,
@@ -243,7 +284,21 @@ fn run_cmd(args: RunArgs) -> Result<ExitCode> {
         precision: args.precision.into(),
         threads: args.threads,
         backend: args.backend.into(),
+        shard: args.shard,
+        resume: args.resume,
+        ..Default::default()
     };
+    if study.is_ranking() && (opts.shard.is_some() || opts.resume) {
+        return Err(chairsim::error::Error::input(
+            "command line",
+            if opts.resume { "--resume" } else { "--shard" },
+            format!(
+                "a ranking study (sampler = \"{}\") runs whole: --shard and --resume are for Monte Carlo studies (random, lhs, sobol)",
+                study.sampler_name()
+            ),
+        )
+        .into());
+    }
     if study.is_ranking() {
         let ranking = chairsim::ranking::RunOptions {
             out_dir: opts.out_dir.clone(),
@@ -256,8 +311,9 @@ fn run_cmd(args: RunArgs) -> Result<ExitCode> {
         return chairsim::ranking::cli::run_cmd(&study, &ranking);
     }
     let samples = opts.samples.unwrap_or(study.samples);
+    let range = engine::scenario_range(samples, opts.layout, opts.shard)?;
     let bar = if std::io::stderr().is_terminal() {
-        let bar = indicatif::ProgressBar::new(samples);
+        let bar = indicatif::ProgressBar::new(range.end - range.start);
         bar.set_style(
             indicatif::ProgressStyle::with_template(
                 "{spinner} {prefix} [{elapsed_precise}] {wide_bar} {pos}/{len} scenarios ({per_sec}, eta {eta})",
@@ -276,7 +332,34 @@ fn run_cmd(args: RunArgs) -> Result<ExitCode> {
     let r = result?;
     let mut err = std::io::stderr().lock();
     let _ = write_run_summary(&mut err, &study, &opts, &r);
-    chairsim::ranking::cli::report_after_run(&opts.out_dir);
+    if r.shard.is_none() {
+        // A shard's report would show a slice; `merge` writes the whole one.
+        chairsim::ranking::cli::report_after_run(&opts.out_dir);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+// ---------------------------------------------------------------------------
+// merge
+
+fn merge_cmd(args: MergeArgs) -> Result<ExitCode> {
+    let t0 = std::time::Instant::now();
+    let r = chairsim::shard::merge_shards(&args.dirs, &args.out)?;
+    let mut err = std::io::stderr().lock();
+    for w in &r.warnings {
+        let _ = writeln!(err, "warning: {w}");
+    }
+    let _ = writeln!(
+        err,
+        "merged {} shards: {} scenarios in {:.2} s\n  wrote {} and {}",
+        r.shards,
+        r.samples,
+        t0.elapsed().as_secs_f64(),
+        r.scenarios_csv.display(),
+        r.summary_path.display()
+    );
+    drop(err);
+    chairsim::ranking::cli::report_after_run(&args.out);
     Ok(ExitCode::SUCCESS)
 }
 
@@ -286,13 +369,23 @@ fn write_run_summary(
     opts: &RunOptions,
     r: &engine::RunResult,
 ) -> std::io::Result<()> {
+    let ran = r.scenarios.end - r.scenarios.start;
+    let what = match &r.shard {
+        Some(s) => format!(
+            "shard {} ({ran} scenarios, {} to {} of {})",
+            s.shard,
+            r.scenarios.start,
+            r.scenarios.end - 1,
+            r.samples
+        ),
+        None => format!("{} scenarios", r.samples),
+    };
     writeln!(
         w,
-        "{}: {} scenarios in {:.2} s ({:.0} scenarios/s, {:.3e} steps/s), {} {} {}",
+        "{}: {what} in {:.2} s ({:.0} scenarios/s, {:.3e} steps/s), {} {} {}",
         study.name,
-        r.samples,
         r.wall_s,
-        r.samples as f64 / r.wall_s.max(1e-12),
+        ran as f64 / r.wall_s.max(1e-12),
         r.scenario_steps as f64 / r.wall_s.max(1e-12),
         r.backend,
         opts.precision.name(),
@@ -303,6 +396,9 @@ fn write_run_summary(
     )?;
     if let Some(note) = &r.backend_note {
         writeln!(w, "  backend: {note}")?;
+    }
+    if let Some(at) = r.resumed_at {
+        writeln!(w, "  resumed at scenario {at} from the checkpoint")?;
     }
     if let Some(status) = r.summary.status_counts() {
         let parts: Vec<String> = status
@@ -404,9 +500,13 @@ fn write_run_summary(
     }
     writeln!(
         w,
-        "  wrote {} and {}",
+        "  wrote {} and {}{}",
         r.scenarios_csv.display(),
-        r.summary_path.display()
+        r.summary_path.display(),
+        match &r.shard {
+            Some(s) => format!(" and {} (for chairsim merge)", s.sidecar.display()),
+            None => String::new(),
+        }
     )
 }
 

@@ -18,27 +18,36 @@
 //! same index-ordered pass as the summary.
 
 use std::fmt::Write as _;
-use std::io::Write as _;
+use std::ops::Range;
 use std::path::PathBuf;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
+use crate::checkpoint::Partial;
 use crate::error::{Error, Result};
 use crate::gpu::{CrashKernel, Gpu};
 use crate::model::{self, OutputKind, OutputSpec, Tables};
-use crate::output::AtomicFile;
 use crate::params::{CrashParams, Kind};
 use crate::real::Real;
 use crate::ride::{self, RideParams, RideSetup, RideTables};
 use crate::sampling::PointSet;
-use crate::stats::StudySummary;
+pub use crate::shard::{Layout, Shard, scenario_range};
+use crate::shard::{RunIdentity, ShardInfo};
+use crate::stats::{SavedSummary, StudySummary};
 use crate::study::{ClampMask, Model, Study};
 
-/// Scenarios per chunk: the unit of parallel work, of summary merging and of
-/// progress reports.
+/// Scenarios per chunk: the unit of parallel work, of summary merging, of
+/// checkpoints and of progress reports.
 pub const CHUNK: u64 = 4096;
+
+/// Chunks per block (65 536 scenarios): chunk summaries are folded in order
+/// into their block's, block summaries in order into the run's. Shards are
+/// ranges of whole blocks, so a merge folds the same blocks in the same
+/// order as one run does. Depends on nothing but this constant.
+pub const BLOCK_CHUNKS: u64 = 16;
 
 /// The engine's float type.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -209,7 +218,7 @@ impl Engine {
 }
 
 /// How to run a study.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct RunOptions {
     /// Where `scenarios.csv` and `summary.json` go; created if needed.
     pub out_dir: PathBuf,
@@ -221,6 +230,38 @@ pub struct RunOptions {
     /// Worker threads; `None`: one per available core.
     pub threads: Option<usize>,
     pub backend: Backend,
+    /// Run only this slice of the study (whole blocks, [`scenario_range`]);
+    /// the directory then also gets the shard sidecar that
+    /// [`crate::shard::merge_shards`] folds.
+    pub shard: Option<Shard>,
+    /// Continue from the checkpoint an interrupted run of the same study
+    /// and options left in `out_dir` ([`crate::checkpoint`]). Without it a
+    /// leftover checkpoint is overwritten: the run starts from scratch.
+    pub resume: bool,
+    /// Chunk and block sizes. The summary depends on them, so leave the
+    /// default ([`CHUNK`], [`BLOCK_CHUNKS`]) except in tests that need
+    /// many blocks from few scenarios; shards and checkpoints record them.
+    pub layout: Layout,
+    /// Least time between two checkpoints (one is written after a chunk
+    /// once this much time has passed since the last); default 1 s.
+    pub checkpoint_every: Duration,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            out_dir: PathBuf::new(),
+            samples: None,
+            seed: None,
+            precision: Precision::default(),
+            threads: None,
+            backend: Backend::default(),
+            shard: None,
+            resume: false,
+            layout: Layout::default(),
+            checkpoint_every: Duration::from_secs(1),
+        }
+    }
 }
 
 /// What a run did.
@@ -248,6 +289,12 @@ pub struct RunResult {
     pub summary_json: Value,
     pub scenarios_csv: PathBuf,
     pub summary_path: PathBuf,
+    /// The scenario indices this run simulated: all of them, or a shard's.
+    pub scenarios: Range<u64>,
+    /// A shard run's slice and its sidecar (`shard.jsonl`).
+    pub shard: Option<ShardInfo>,
+    /// Where a `--resume` run took over from an interrupted one.
+    pub resumed_at: Option<u64>,
 }
 
 /// What an in-memory run (no files; for `bench`) did.
@@ -447,6 +494,175 @@ impl Totals {
     }
 }
 
+/// A run's integer tallies and summary over a range of scenarios: of one
+/// chunk, of one block (its chunks folded in order), or of the run (its
+/// blocks folded in order).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct BlockTotals {
+    pub summary: StudySummary,
+    pub steps: u64,
+    pub clamped: Vec<u64>,
+    pub scenarios: u64,
+}
+
+/// [`BlockTotals`] as serde data (a shard's blocks, a checkpoint's fold).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub(crate) struct SavedTotals {
+    pub scenarios: u64,
+    pub steps: u64,
+    pub clamped: Vec<u64>,
+    pub summary: SavedSummary,
+}
+
+impl BlockTotals {
+    pub(crate) fn empty(study: &Study) -> Self {
+        BlockTotals {
+            summary: StudySummary::for_outputs(study.output_specs()),
+            steps: 0,
+            clamped: vec![0; study.dims()],
+            scenarios: 0,
+        }
+    }
+
+    /// One chunk's rows, pushed in index order.
+    fn of_rows(study: &Study, rows: &[Row]) -> Self {
+        let mut t = Self::empty(study);
+        for row in rows {
+            t.summary.push(&row.outputs);
+            t.steps += row.steps;
+            let mut mask = row.clamped;
+            while mask != 0 {
+                t.clamped[mask.trailing_zeros() as usize] += 1;
+                mask &= mask - 1;
+            }
+        }
+        t.scenarios = rows.len() as u64;
+        t
+    }
+
+    /// Appends the next range's totals.
+    pub(crate) fn merge(&mut self, other: &Self) {
+        self.summary.merge(&other.summary);
+        self.steps += other.steps;
+        for (a, b) in self.clamped.iter_mut().zip(&other.clamped) {
+            *a += b;
+        }
+        self.scenarios += other.scenarios;
+    }
+
+    pub(crate) fn to_saved(&self) -> SavedTotals {
+        SavedTotals {
+            scenarios: self.scenarios,
+            steps: self.steps,
+            clamped: self.clamped.clone(),
+            summary: self.summary.to_saved(),
+        }
+    }
+
+    /// Totals of a study's registry and varied parameters from saved data,
+    /// or why the data does not fit.
+    pub(crate) fn from_saved(
+        specs: &'static [OutputSpec],
+        dims: usize,
+        saved: SavedTotals,
+    ) -> std::result::Result<Self, String> {
+        if saved.clamped.len() != dims {
+            return Err(format!(
+                "{} clamp counts saved for {dims} varied parameters",
+                saved.clamped.len()
+            ));
+        }
+        let summary = StudySummary::from_saved(specs, saved.summary)?;
+        if summary.n_scenarios != saved.scenarios {
+            return Err(format!(
+                "{} scenarios saved but the summary has {}",
+                saved.scenarios, summary.n_scenarios
+            ));
+        }
+        Ok(BlockTotals {
+            summary,
+            steps: saved.steps,
+            clamped: saved.clamped,
+            scenarios: saved.scenarios,
+        })
+    }
+}
+
+/// The two-level fold of a Monte Carlo run: chunks in order into the open
+/// block, closed blocks in order into `total`. Moment merges are not
+/// associative in floating point, so the result depends on this grouping;
+/// the grouping depends only on [`Layout`], never on threads, shards or
+/// where a run was resumed.
+pub(crate) struct Fold {
+    block_chunks: u64,
+    /// The closed blocks, folded in block order.
+    pub total: BlockTotals,
+    /// The open block's chunks, folded in chunk order.
+    pub open: BlockTotals,
+    /// Chunks in `open`.
+    pub open_chunks: u64,
+}
+
+impl Fold {
+    pub(crate) fn new(study: &Study, layout: Layout) -> Self {
+        Fold {
+            block_chunks: layout.block_chunks,
+            total: BlockTotals::empty(study),
+            open: BlockTotals::empty(study),
+            open_chunks: 0,
+        }
+    }
+
+    /// A fold restored from a checkpoint.
+    pub(crate) fn restored(
+        layout: Layout,
+        total: BlockTotals,
+        open: BlockTotals,
+        open_chunks: u64,
+    ) -> Self {
+        Fold {
+            block_chunks: layout.block_chunks,
+            total,
+            open,
+            open_chunks,
+        }
+    }
+
+    /// Scenarios folded (closed blocks and the open one).
+    pub(crate) fn done(&self) -> u64 {
+        self.total.scenarios + self.open.scenarios
+    }
+
+    /// Adds the next chunk; returns the block it completed, if it did.
+    fn absorb(&mut self, chunk: &BlockTotals) -> Option<BlockTotals> {
+        self.open.merge(chunk);
+        self.open_chunks += 1;
+        if self.open_chunks == self.block_chunks {
+            self.close()
+        } else {
+            None
+        }
+    }
+
+    /// Closes the open block (a ragged last one) if it holds anything;
+    /// returns it.
+    pub(crate) fn close(&mut self) -> Option<BlockTotals> {
+        if self.open_chunks == 0 {
+            return None;
+        }
+        let empty = BlockTotals {
+            summary: StudySummary::for_outputs(self.open.summary.specs()),
+            steps: 0,
+            clamped: vec![0; self.open.clamped.len()],
+            scenarios: 0,
+        };
+        let block = std::mem::replace(&mut self.open, empty);
+        self.open_chunks = 0;
+        self.total.merge(&block);
+        Some(block)
+    }
+}
+
 fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
     let mut b = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
@@ -455,32 +671,38 @@ fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
     Ok(b.build()?)
 }
 
-/// Simulates `samples` scenarios of `points` chunk by chunk, handing each
-/// chunk's rows (in index order) to `sink` and merging the chunk summaries
-/// in chunk order. Returns the summary, the total step count and the clamp
-/// counts. With `gpu` (and `T = f32`) the parameters are sampled on the CPU
-/// and simulated on the device, [`GPU_CHUNKS`] chunks per batch; the chunks
-/// and what is done with them are the same.
+/// What [`execute`] hands its sink after each chunk: the chunk's first
+/// index and rows (in index order), the block the chunk completed, if any,
+/// and the fold so far.
+type ChunkSink<'a> = dyn FnMut(u64, &[Row], Option<&BlockTotals>, &Fold) -> Result<()> + 'a;
+
+/// Simulates the scenarios `range` of `points` chunk by chunk (the range
+/// starts on a chunk boundary), folding each chunk into `fold` and handing
+/// it to `sink`, in index order; `progress` gets the scenarios folded. The
+/// caller closes the last, ragged block. With `gpu` (and `T = f32`) the
+/// parameters are sampled on the CPU and simulated on the device,
+/// [`GPU_CHUNKS`] chunks per batch; the chunks and what is done with them
+/// are the same.
 #[allow(clippy::too_many_arguments)]
 fn execute<T: Real>(
     study: &Study,
     points: &PointSet,
-    samples: u64,
+    range: Range<u64>,
     chunk_size: u64,
     pool: &rayon::ThreadPool,
     gpu: Option<&CrashKernel>,
+    fold: &mut Fold,
     progress: &dyn Fn(u64),
-    sink: &mut dyn FnMut(u64, &[Row]) -> Result<()>,
-) -> Result<Totals> {
+    sink: &mut ChunkSink<'_>,
+) -> Result<()> {
     let tables = RunTables::<T>::of(study);
-    let mut totals = Totals::new(study);
     let span = match gpu {
         Some(k) => chunk_size * (k.batch_size() as u64 / chunk_size).clamp(1, GPU_CHUNKS),
         None => chunk_size,
     };
-    let mut start = 0u64;
-    while start < samples {
-        let end = start.saturating_add(span).min(samples);
+    let mut start = range.start;
+    while start < range.end {
+        let end = start.saturating_add(span).min(range.end);
         let point = |j: usize, s: &mut PointScratch| {
             if !s.u.is_empty() {
                 points.point(start + j as u64, &mut s.u);
@@ -489,13 +711,13 @@ fn execute<T: Real>(
         let rows = simulate_points(study, &tables, pool, gpu, (end - start) as usize, &point)?;
         for (c, rows) in rows.chunks(chunk_size as usize).enumerate() {
             let first = start + c as u64 * chunk_size;
-            totals.absorb(study, rows);
-            sink(first, rows)?;
-            progress(first + rows.len() as u64);
+            let closed = fold.absorb(&BlockTotals::of_rows(study, rows));
+            sink(first, rows, closed.as_ref(), fold)?;
+            progress(fold.done());
         }
         start = end;
     }
-    Ok(totals)
+    Ok(())
 }
 
 /// Runs the study in memory (nothing written) on the CPU: for benchmarks.
@@ -523,7 +745,7 @@ pub fn run_in_memory_on(
         .point_set_for(samples, study.seed)
         .map_err(|e| Error::input("command line", "--scenarios", e.to_string()))?;
     let t0 = Instant::now();
-    let mut sink = |_: u64, rows: &[Row]| {
+    let mut sink = |_: u64, rows: &[Row], _: Option<&BlockTotals>, _: &Fold| {
         std::hint::black_box(rows);
         Ok(())
     };
@@ -532,7 +754,10 @@ pub fn run_in_memory_on(
         // Drops what earlier runs left on the pass clock.
         let _ = k.take_gpu_pass_s();
     }
-    let totals = match precision {
+    let layout = Layout::default();
+    let mut fold = Fold::new(study, layout);
+    let range = 0..samples;
+    match precision {
         Precision::F64 if gpu.is_some() => {
             return Err(Error::input(
                 "command line",
@@ -543,24 +768,28 @@ pub fn run_in_memory_on(
         Precision::F64 => execute::<f64>(
             study,
             &points,
-            samples,
-            CHUNK,
+            range,
+            layout.chunk,
             &pool,
             None,
+            &mut fold,
             &|_| {},
             &mut sink,
         )?,
         Precision::F32 => execute::<f32>(
             study,
             &points,
-            samples,
-            CHUNK,
+            range,
+            layout.chunk,
             &pool,
             gpu,
+            &mut fold,
             &|_| {},
             &mut sink,
         )?,
     };
+    fold.close();
+    let totals = fold.total;
     let wall_s = t0.elapsed().as_secs_f64();
     let (gpu_pass_s, gpu_pass_note) = match gpu.map(CrashKernel::take_gpu_pass_s) {
         None => (None, None),
@@ -598,16 +827,21 @@ pub fn run_study(study: &Study, opts: &RunOptions, progress: &dyn Fn(u64)) -> Re
 
 /// [`run_study`] on an engine already started (`opts.backend` only decides
 /// the fallback: under [`Backend::Auto`] a GPU failure reruns the study on
-/// the CPU, noted in [`RunResult::backend_note`]). `opts.out_dir` must exist.
+/// the CPU, from scratch, noted in [`RunResult::backend_note`]).
+/// `opts.out_dir` must exist.
 pub fn run_study_on(
     study: &Study,
     opts: &RunOptions,
     engine: &Engine,
     progress: &dyn Fn(u64),
 ) -> Result<RunResult> {
-    match run_into(study, opts, engine, CHUNK, progress) {
+    match run_into(study, opts, engine, progress) {
         Err(e) if opts.backend == Backend::Auto && is_gpu_failure(&e) => {
-            run_into(study, opts, &Engine::cpu_after(&e), CHUNK, progress)
+            let fresh = RunOptions {
+                resume: false,
+                ..opts.clone()
+            };
+            run_into(study, &fresh, &Engine::cpu_after(&e), progress)
         }
         r => r,
     }
@@ -618,11 +852,15 @@ fn source_text(e: &Error) -> String {
     std::error::Error::source(e).map_or_else(String::new, |s| s.to_string())
 }
 
+/// A run into `opts.out_dir`: the rows go to the known-name partial CSV,
+/// a checkpoint follows every `opts.checkpoint_every` ([`Partial`]), and
+/// at the end the partial files are renamed into place beside summary.json.
+/// An error removes the partial files and the checkpoint again (a kill
+/// leaves them, for `--resume`).
 fn run_into(
     study: &Study,
     opts: &RunOptions,
     engine: &Engine,
-    chunk_size: u64,
     progress: &dyn Fn(u64),
 ) -> Result<RunResult> {
     let out = &opts.out_dir;
@@ -635,66 +873,160 @@ fn run_into(
             "must be at least 1",
         ));
     }
+    if study.is_ranking() && (opts.shard.is_some() || opts.resume) {
+        return Err(Error::input(
+            "command line",
+            if opts.resume { "--resume" } else { "--shard" },
+            format!(
+                "a ranking study (sampler = \"{}\") runs whole: --shard and --resume are for Monte Carlo studies (random, lhs, sobol)",
+                study.sampler_name()
+            ),
+        ));
+    }
+    let layout = opts.layout;
+    let range = scenario_range(samples, layout, opts.shard)?;
     let pool = thread_pool(opts.threads)?;
     let threads = pool.current_num_threads();
     let points = study
         .point_set_for(samples, seed)
         .map_err(|e| Error::input("command line", "--samples", e.to_string()))?;
-    let csv_path = out.join("scenarios.csv");
-    let summary_path = out.join("summary.json");
-
-    let t0 = Instant::now();
-    let mut w = AtomicFile::create(&csv_path)?;
-    let write_err = |e| Error::io("cannot write", &csv_path, e);
-    w.write_all(csv_header(study).as_bytes())
-        .map_err(write_err)?;
-    let f32_out = opts.precision == Precision::F32;
-    let mut line = String::with_capacity(1024);
-    let mut sink = |first: u64, rows: &[Row]| -> Result<()> {
-        for (k, row) in rows.iter().enumerate() {
-            line.clear();
-            csv_row(&mut line, first + k as u64, study, row, f32_out);
-            w.write_all(line.as_bytes()).map_err(write_err)?;
-        }
-        Ok(())
-    };
-    let gpu = engine.gpu.as_ref();
-    let totals = match opts.precision {
-        Precision::F64 => execute::<f64>(
-            study, &points, samples, chunk_size, &pool, None, progress, &mut sink,
-        )?,
-        Precision::F32 => execute::<f32>(
-            study, &points, samples, chunk_size, &pool, gpu, progress, &mut sink,
-        )?,
-    };
-    w.flush().map_err(write_err)?;
-    let wall_s = t0.elapsed().as_secs_f64();
-
-    let mut result = RunResult {
+    let identity = RunIdentity::new(
+        study,
         samples,
         seed,
-        threads,
-        wall_s,
-        scenario_steps: totals.steps,
-        summary: totals.summary,
-        clamped: totals.clamped,
-        backend: engine.backend(),
-        adapter: engine.adapter(),
-        backend_note: engine.note.clone(),
-        summary_json: Value::Null,
-        scenarios_csv: csv_path,
-        summary_path,
+        opts.precision,
+        engine.backend(),
+        layout,
+        opts.shard,
+    );
+    let csv_path = out.join("scenarios.csv");
+    let summary_path = out.join("summary.json");
+    let shard = opts.shard.map(|sh| ShardInfo {
+        shard: sh,
+        blocks: range.start / layout.block()..range.end.div_ceil(layout.block()),
+        sidecar: out.join(crate::shard::SIDECAR),
+    });
+
+    let (mut partial, mut fold, next) = if opts.resume {
+        Partial::resume(out, &identity, &range, study, opts.checkpoint_every)?
+    } else {
+        let meta = shard
+            .as_ref()
+            .map(|s| crate::shard::meta_line(&identity, s, &range));
+        let fold = Fold::new(study, layout);
+        let p = Partial::start(
+            out,
+            &identity,
+            &range,
+            &csv_header(study),
+            meta.as_deref(),
+            &fold,
+            opts.checkpoint_every,
+        )?;
+        (p, fold, range.start)
     };
-    result.summary_json = summary_json(study, opts.precision, &result);
-    let mut json_file = AtomicFile::create(&result.summary_path)?;
+    let resumed_at = opts.resume.then_some(next);
+    let body = (|| -> Result<RunResult> {
+        let f32_out = opts.precision == Precision::F32;
+        let block = layout.block();
+        let mut text = String::with_capacity(1 << 16);
+        let mut sink = |first: u64, rows: &[Row], closed: Option<&BlockTotals>, fold: &Fold| {
+            text.clear();
+            for (k, row) in rows.iter().enumerate() {
+                csv_row(&mut text, first + k as u64, study, row, f32_out);
+            }
+            partial.write_rows(text.as_bytes())?;
+            if let (Some(b), Some(_)) = (closed, &shard) {
+                // The block that ended with this chunk.
+                let end = first + rows.len() as u64;
+                partial.write_block(&crate::shard::block_line((end - 1) / block, b))?;
+            }
+            if partial.due() {
+                partial.checkpoint(fold, first + rows.len() as u64)?;
+            }
+            Ok(())
+        };
+        let gpu = engine.gpu.as_ref();
+        let rest = next..range.end;
+        match opts.precision {
+            Precision::F64 => execute::<f64>(
+                study,
+                &points,
+                rest,
+                layout.chunk,
+                &pool,
+                None,
+                &mut fold,
+                progress,
+                &mut sink,
+            )?,
+            Precision::F32 => execute::<f32>(
+                study,
+                &points,
+                rest,
+                layout.chunk,
+                &pool,
+                gpu,
+                &mut fold,
+                progress,
+                &mut sink,
+            )?,
+        };
+        if let Some(b) = fold.close()
+            && shard.is_some()
+        {
+            partial.write_block(&crate::shard::block_line((range.end - 1) / block, &b))?;
+        }
+        partial.sync()?;
+        let wall_s = partial.wall_s();
+        let totals = std::mem::replace(&mut fold.total, BlockTotals::empty(study));
+        let mut result = RunResult {
+            samples,
+            seed,
+            threads,
+            wall_s,
+            scenario_steps: totals.steps,
+            summary: totals.summary,
+            clamped: totals.clamped,
+            backend: engine.backend(),
+            adapter: engine.adapter(),
+            backend_note: engine.note.clone(),
+            summary_json: Value::Null,
+            scenarios_csv: csv_path.clone(),
+            summary_path: summary_path.clone(),
+            scenarios: range.clone(),
+            shard: shard.clone(),
+            resumed_at,
+        };
+        result.summary_json = summary_json(study, opts.precision, layout, &result);
+        Ok(result)
+    })();
+    let result = match body {
+        Ok(r) => r,
+        Err(e) => {
+            partial.discard();
+            return Err(e);
+        }
+    };
     let text = serde_json::to_string_pretty(&result.summary_json).expect("JSON values serialise");
-    json_file
-        .write_all(text.as_bytes())
-        .and_then(|_| json_file.write_all(b"\n"))
-        .map_err(|e| Error::io("cannot write", &result.summary_path, e))?;
-    // Both complete: put them in place.
-    w.commit()?;
+    let written = crate::output::AtomicFile::create(&result.summary_path).and_then(|mut f| {
+        use std::io::Write as _;
+        f.write_all(text.as_bytes())
+            .and_then(|_| f.write_all(b"\n"))
+            .map_err(|e| Error::io("cannot write", &result.summary_path, e))?;
+        Ok(f)
+    });
+    let json_file = match written {
+        Ok(f) => f,
+        Err(e) => {
+            partial.discard();
+            return Err(e);
+        }
+    };
+    // Both complete: put them in place, then drop the checkpoint.
+    partial.commit(&csv_path, shard.as_ref().map(|s| s.sidecar.as_path()))?;
     json_file.commit()?;
+    crate::checkpoint::remove(out);
     Ok(result)
 }
 
@@ -778,14 +1110,14 @@ pub fn output_json(spec: &OutputSpec, v: f64) -> Value {
     }
 }
 
-/// The summary's JSON restricted to the study's selected outputs (the
-/// status counts are always kept: they say which scenarios the statistics
-/// cover).
-fn selected_summary(study: &Study, summary: &StudySummary) -> Value {
+/// The summary's JSON restricted to the selected outputs (indices into
+/// `summary`'s registry; the status counts are always kept: they say which
+/// scenarios the statistics cover).
+pub(crate) fn selected_summary(selected: &[usize], summary: &StudySummary) -> Value {
     let mut v = summary.to_json();
     if let Value::Object(m) = &mut v {
-        for (i, spec) in study.output_specs().iter().enumerate() {
-            if spec.name != "status" && !study.outputs.contains(&i) {
+        for (i, spec) in summary.specs().iter().enumerate() {
+            if spec.name != "status" && !selected.contains(&i) {
                 m.remove(spec.name);
                 m.remove(&format!("{}_counts", spec.name));
             }
@@ -794,8 +1126,10 @@ fn selected_summary(study: &Study, summary: &StudySummary) -> Value {
     v
 }
 
-/// The contents of summary.json for a finished run.
-fn summary_json(study: &Study, precision: Precision, r: &RunResult) -> Value {
+/// The contents of summary.json for a finished run (a shard's: its own
+/// scenarios' summary, `samples` the whole study's, the slice in the
+/// manifest's `shard`).
+fn summary_json(study: &Study, precision: Precision, layout: Layout, r: &RunResult) -> Value {
     let RunResult {
         samples,
         seed,
@@ -826,6 +1160,7 @@ fn summary_json(study: &Study, precision: Precision, r: &RunResult) -> Value {
             m.remove(v.name);
         }
     }
+    let ran = r.scenarios.end - r.scenarios.start;
     json!({
         "study": study.name,
         "model": study.model.name(),
@@ -836,7 +1171,7 @@ fn summary_json(study: &Study, precision: Precision, r: &RunResult) -> Value {
         "outputs": study.outputs.iter().map(|&o| study.output_specs()[o].name).collect::<Vec<_>>(),
         "varied": varied,
         "fixed": fixed,
-        "summary": selected_summary(study, summary),
+        "summary": selected_summary(&study.outputs, summary),
         "manifest": {
             "chairsim_version": env!("CARGO_PKG_VERSION"),
             "backend": r.backend,
@@ -844,10 +1179,13 @@ fn summary_json(study: &Study, precision: Precision, r: &RunResult) -> Value {
             "backend_note": r.backend_note,
             "precision": precision.name(),
             "threads": threads,
-            "chunk_size": CHUNK,
+            "chunk_size": layout.chunk,
+            "block_chunks": layout.block_chunks,
+            "shard": r.shard.as_ref().map(|s| s.to_json(&r.scenarios)),
+            "resumed_at_scenario": r.resumed_at,
             "wall_time_s": wall_s,
             "scenario_steps": scenario_steps,
-            "scenarios_per_s": samples as f64 / wall_s.max(1e-12),
+            "scenarios_per_s": ran as f64 / wall_s.max(1e-12),
             "scenario_steps_per_s": scenario_steps as f64 / wall_s.max(1e-12),
         },
     })
@@ -886,9 +1224,13 @@ mod tests {
         let opts = RunOptions {
             out_dir: dir.to_path_buf(),
             threads: Some(threads),
+            layout: Layout {
+                chunk: TEST_CHUNK,
+                block_chunks: 2,
+            },
             ..Default::default()
         };
-        run_into(study, &opts, &Engine::cpu(), TEST_CHUNK, &|_| {}).unwrap()
+        run_into(study, &opts, &Engine::cpu(), &|_| {}).unwrap()
     }
 
     #[test]
@@ -973,5 +1315,69 @@ mod tests {
         let r = run_in_memory(&study, 10, Precision::F32, Some(2)).unwrap();
         assert_eq!(r.summary.n_scenarios, 10);
         assert_eq!(r.scenario_steps, 10 * 300);
+    }
+
+    /// The two-level fold: chunks into blocks, blocks into the run; a run
+    /// of one block is the plain chunk-order fold.
+    #[test]
+    fn the_fold_groups_chunks_into_blocks() {
+        let study = tiny(N);
+        let dir = tempfile::tempdir().unwrap();
+        let r = run(&study, 2, dir.path());
+        let csv = std::fs::read_to_string(&r.scenarios_csv).unwrap();
+        assert_eq!(csv.lines().count() as u64, N + 1);
+        // Recompute from the rows' outputs is not possible from the CSV
+        // alone (it has the selected outputs only): check the grouping on
+        // the in-memory path instead, which folds with the same code.
+        let tables = RunTables::<f64>::of(&study);
+        let pool = thread_pool(Some(1)).unwrap();
+        let points = study.point_set_for(N, study.seed).unwrap();
+        let point = |j: usize, s: &mut PointScratch| points.point(j as u64, &mut s.u);
+        let rows = simulate_points(&study, &tables, &pool, None, N as usize, &point).unwrap();
+        let chunk = |c: &[Row]| BlockTotals::of_rows(&study, c);
+        let chunks: Vec<BlockTotals> = rows.chunks(TEST_CHUNK as usize).map(chunk).collect();
+        let mut total = BlockTotals::empty(&study);
+        for pair in chunks.chunks(2) {
+            let mut block = BlockTotals::empty(&study);
+            pair.iter().for_each(|c| block.merge(c));
+            total.merge(&block);
+        }
+        assert_eq!(total.summary, r.summary);
+        assert_eq!(total.clamped, r.clamped);
+        assert_eq!(total.steps, r.scenario_steps);
+        // One block: the same as folding the chunks straight.
+        let mut flat = BlockTotals::empty(&study);
+        chunks[..2].iter().for_each(|c| flat.merge(c));
+        let mut fold = Fold::new(
+            &study,
+            Layout {
+                chunk: TEST_CHUNK,
+                block_chunks: 2,
+            },
+        );
+        assert!(fold.absorb(&chunks[0]).is_none());
+        let closed = fold.absorb(&chunks[1]).unwrap();
+        assert_eq!(closed, flat);
+        assert_eq!(fold.total, flat);
+        assert!(fold.close().is_none());
+    }
+
+    #[test]
+    fn saved_totals_read_back_exactly() {
+        let study = tiny(N);
+        let dir = tempfile::tempdir().unwrap();
+        let r = run(&study, 1, dir.path());
+        let t = BlockTotals {
+            summary: r.summary.clone(),
+            steps: r.scenario_steps,
+            clamped: r.clamped.clone(),
+            scenarios: N,
+        };
+        let text = serde_json::to_string(&t.to_saved()).unwrap();
+        let back: SavedTotals = serde_json::from_str(&text).unwrap();
+        let back = BlockTotals::from_saved(study.output_specs(), study.dims(), back).unwrap();
+        assert_eq!(back, t);
+        let wrong: SavedTotals = serde_json::from_str(&text).unwrap();
+        assert!(BlockTotals::from_saved(study.output_specs(), 7, wrong).is_err());
     }
 }

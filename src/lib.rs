@@ -5,6 +5,7 @@
 //! Data flows one way: study file → validated [`study::Study`] → sampled
 //! scenarios ([`sampling`]) → engine ([`engine`]) → outcomes → summaries.
 
+pub mod checkpoint;
 pub mod comfort;
 pub mod dist;
 pub mod engine;
@@ -22,5 +23,6 @@ pub mod ride;
 pub mod rng;
 pub mod sampling;
 pub mod sensitivity;
+pub mod shard;
 pub mod stats;
 pub mod study;
