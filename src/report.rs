@@ -71,35 +71,122 @@ pub fn write_report(dir: &Path, ranking: Option<&Ranking>) -> Result<PathBuf> {
 // ---------------------------------------------------------------------------
 // Data
 
-/// The numeric columns of scenarios.csv the report plots.
+/// What the report draws from the numeric columns of scenarios.csv, over
+/// the rows whose status is ok: per column a histogram and an even
+/// subsample for the scatter plots. Gathered in two streaming passes (the
+/// histogram range, then the bins and the subsample), so memory does not
+/// grow with the rows; values are taken as f32, which is plenty for a
+/// chart.
 struct Columns {
     names: Vec<String>,
-    /// Per column, its values over the rows whose status is ok (NaN where
-    /// a cell is missing or not a number); f32 is plenty for a chart and
-    /// halves the memory of a large run.
-    values: Vec<Vec<f32>>,
+    hists: Vec<Histogram>,
+    /// Per column, its values on the ok rows `sample_rows` (NaN where a
+    /// cell is missing or not a number).
+    samples: Vec<Vec<f64>>,
+    /// The ok-row indices of the subsample: every `stride`-th, at most
+    /// [`SCATTER_POINTS`].
+    sample_rows: Vec<usize>,
     rows: usize,
 }
 
 impl Columns {
-    fn get(&self, name: &str) -> Option<Vec<f64>> {
-        self.names
-            .iter()
-            .position(|n| n == name)
-            .map(|i| self.values[i].iter().map(|&v| f64::from(v)).collect())
+    fn index(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
     }
+
+    fn hist(&self, name: &str) -> Option<&Histogram> {
+        self.index(name).map(|i| &self.hists[i])
+    }
+
+    fn sample(&self, name: &str) -> Option<&[f64]> {
+        self.index(name).map(|i| self.samples[i].as_slice())
+    }
+}
+
+/// Bins of `HIST_BINS` over the range of a column's finite values.
+const HIST_BINS: usize = 30;
+
+/// A histogram over the finite values of a column: equal bins spanning
+/// their range (a range of width 0 or no values at all widened as
+/// [`Histogram::span`] says).
+struct Histogram {
+    lo: f64,
+    hi: f64,
+    counts: Vec<u64>,
+    /// Finite values.
+    n: usize,
+}
+
+impl Histogram {
+    /// The drawn range from the values' min and max (`lo > hi`: none).
+    fn span(lo: f64, hi: f64) -> (f64, f64) {
+        if lo > hi {
+            (0.0, 1.0)
+        } else if hi > lo {
+            (lo, hi)
+        } else {
+            let half = if lo != 0.0 { 0.05 * lo.abs() } else { 0.5 };
+            (lo - half, lo + half)
+        }
+    }
+
+    /// Empty bins over the range of values with this min and max.
+    fn new(min: f64, max: f64, bins: usize) -> Self {
+        let (lo, hi) = Self::span(min, max);
+        Histogram {
+            lo,
+            hi,
+            counts: vec![0; bins],
+            n: 0,
+        }
+    }
+
+    fn width(&self) -> f64 {
+        (self.hi - self.lo) / self.counts.len() as f64
+    }
+
+    /// Counts a value (non-finite ones are left out).
+    fn add(&mut self, v: f64) {
+        if v.is_finite() {
+            let w = self.width();
+            let last = self.counts.len() - 1;
+            self.counts[(((v - self.lo) / w) as usize).min(last)] += 1;
+            self.n += 1;
+        }
+    }
+
+    /// The histogram of `values`, in memory.
+    #[cfg(test)]
+    fn of(values: &[f64], bins: usize) -> Self {
+        let (min, max) = min_max(values.iter().copied());
+        let mut h = Self::new(min, max, bins);
+        values.iter().for_each(|&v| h.add(v));
+        h
+    }
+}
+
+/// Min and max of the finite values (`(∞, −∞)` when there are none).
+fn min_max(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        })
 }
 
 /// Reads the factor and output columns of `path` over its ok rows.
 fn read_columns(path: &Path, space: &Space, outputs: &[String]) -> Result<Columns> {
-    let file = std::fs::File::open(path).map_err(|e| Error::io("cannot read", path, e))?;
-    let mut r = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .from_reader(std::io::BufReader::with_capacity(1 << 20, file));
     let csv_err = |e: csv::Error| Error::Csv {
         path: path.to_path_buf(),
         source: e,
     };
+    let open = || -> Result<csv::Reader<std::io::BufReader<std::fs::File>>> {
+        let file = std::fs::File::open(path).map_err(|e| Error::io("cannot read", path, e))?;
+        Ok(csv::ReaderBuilder::new()
+            .has_headers(true)
+            .from_reader(std::io::BufReader::with_capacity(1 << 20, file)))
+    };
+    let mut r = open()?;
     let head: Vec<String> = r
         .headers()
         .map_err(csv_err)?
@@ -123,33 +210,73 @@ fn read_columns(path: &Path, space: &Space, outputs: &[String]) -> Result<Column
             wanted.push((i, o.clone(), None));
         }
     }
-    let mut values = vec![Vec::new(); wanted.len()];
-    let mut rows = 0;
-    for rec in r.records() {
-        let rec = rec.map_err(csv_err)?;
-        rows += 1;
-        if status.is_some_and(|s| rec.get(s).map(str::trim) != Some("ok")) {
-            continue;
+    // One pass over the file: `each(ok_row, values)` for the ok rows;
+    // returns the row count.
+    let scan = |r: &mut csv::Reader<_>, each: &mut dyn FnMut(usize, &[f64])| -> Result<usize> {
+        let mut rows = 0;
+        let mut ok = 0;
+        let mut vals = vec![0.0; wanted.len()];
+        let mut rec = csv::StringRecord::new();
+        while r.read_record(&mut rec).map_err(csv_err)? {
+            rows += 1;
+            if status.is_some_and(|s| rec.get(s).map(str::trim) != Some("ok")) {
+                continue;
+            }
+            for ((i, _, labels), v) in wanted.iter().zip(vals.iter_mut()) {
+                let cell = rec.get(*i).unwrap_or("").trim();
+                let x = match labels {
+                    Some(l) => l
+                        .iter()
+                        .position(|x| x == cell)
+                        .map_or(f64::NAN, |p| p as f64),
+                    None => match cell {
+                        "true" => 1.0,
+                        "false" => 0.0,
+                        _ => cell.parse::<f64>().unwrap_or(f64::NAN),
+                    },
+                };
+                *v = f64::from(x as f32);
+            }
+            each(ok, &vals);
+            ok += 1;
         }
-        for ((i, _, labels), col) in wanted.iter().zip(values.iter_mut()) {
-            let cell = rec.get(*i).unwrap_or("").trim();
-            let v = match labels {
-                Some(l) => l
-                    .iter()
-                    .position(|x| x == cell)
-                    .map_or(f64::NAN, |p| p as f64),
-                None => match cell {
-                    "true" => 1.0,
-                    "false" => 0.0,
-                    _ => cell.parse::<f64>().unwrap_or(f64::NAN),
-                },
-            };
-            col.push(v as f32);
+        Ok(rows)
+    };
+    // Pass 1: each column's range and the ok rows.
+    let mut range = vec![(f64::INFINITY, f64::NEG_INFINITY); wanted.len()];
+    let mut ok_rows: usize = 0;
+    let rows = scan(&mut r, &mut |_, vals| {
+        ok_rows += 1;
+        for (m, &v) in range.iter_mut().zip(vals) {
+            *m = min_max([m.0, m.1, v].into_iter());
         }
-    }
+    })?;
+    // Pass 2: the bins and the scatter subsample.
+    let stride = ok_rows.div_ceil(SCATTER_POINTS).max(1);
+    let mut hists: Vec<Histogram> = range
+        .iter()
+        .map(|&(a, b)| Histogram::new(a, b, HIST_BINS))
+        .collect();
+    let mut samples = vec![Vec::new(); wanted.len()];
+    let mut sample_rows = Vec::new();
+    let mut r = open()?;
+    r.headers().map_err(csv_err)?;
+    scan(&mut r, &mut |i, vals| {
+        for (h, &v) in hists.iter_mut().zip(vals) {
+            h.add(v);
+        }
+        if i % stride == 0 {
+            sample_rows.push(i);
+            for (s, &v) in samples.iter_mut().zip(vals) {
+                s.push(v);
+            }
+        }
+    })?;
     Ok(Columns {
         names: wanted.into_iter().map(|(_, n, _)| n).collect(),
-        values,
+        hists,
+        samples,
+        sample_rows,
         rows,
     })
 }
@@ -483,8 +610,8 @@ fn distribution_section(
     }
     h.push_str("</table>\n<div class=\"grid\">\n");
     for o in &real {
-        let Some(values) = cols.get(o) else { continue };
-        h.push_str(&figure(histogram_svg(o, &axis_label(o), &values, 30)?));
+        let Some(hist) = cols.hist(o) else { continue };
+        h.push_str(&figure(histogram_of(o, &axis_label(o), hist)?));
     }
     h.push_str("</div>\n");
     Ok(())
@@ -643,11 +770,11 @@ fn ranking_section(
             h.push_str("</table></details>\n");
         }
         // Scatter plots of the top three factors.
-        if let Some(y) = cols.get(&o.output) {
+        if let Some(y) = cols.sample(&o.output) {
             h.push_str("<div class=\"grid3\">\n");
             for &i in main.order().iter().take(3) {
                 let f = &main.labels[i];
-                let Some(x) = cols.get(f) else { continue };
+                let Some(x) = cols.sample(f) else { continue };
                 let labels =
                     space
                         .factors
@@ -664,8 +791,9 @@ fn ranking_section(
                     &format!("rank {}: {f}", ranks[i]),
                     f,
                     &axis_label(&o.output),
-                    &x,
-                    &y,
+                    &cols.sample_rows,
+                    x,
+                    y,
                     labels.as_deref(),
                 )?));
             }
@@ -750,36 +878,20 @@ fn tick(x: f64) -> String {
     }
 }
 
+#[cfg(test)]
 fn histogram_svg(title: &str, x_label: &str, values: &[f64], bins: usize) -> Result<String> {
-    let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
-    let (lo, hi) = finite
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-            (a.min(v), b.max(v))
-        });
-    let (lo, hi) = if lo > hi {
-        (0.0, 1.0)
-    } else if hi > lo {
-        (lo, hi)
-    } else {
-        let half = if lo != 0.0 { 0.05 * lo.abs() } else { 0.5 };
-        (lo - half, lo + half)
-    };
-    let width = (hi - lo) / bins as f64;
-    let mut counts = vec![0u64; bins];
-    for &v in &finite {
-        counts[(((v - lo) / width) as usize).min(bins - 1)] += 1;
-    }
+    histogram_of(title, x_label, &Histogram::of(values, bins))
+}
+
+fn histogram_of(title: &str, x_label: &str, hist: &Histogram) -> Result<String> {
+    let (lo, hi, width, counts) = (hist.lo, hist.hi, hist.width(), &hist.counts);
     let top = counts.iter().copied().max().unwrap_or(0).max(1) as f64 * 1.08;
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (540, 320)).into_drawing_area();
         root.fill(&WHITE).map_err(draw_err)?;
         let mut chart = ChartBuilder::on(&root)
-            .caption(
-                format!("{title} (n = {})", finite.len()),
-                ("sans-serif", 17),
-            )
+            .caption(format!("{title} (n = {})", hist.n), ("sans-serif", 17))
             .margin(12)
             .x_label_area_size(42)
             .y_label_area_size(58)
@@ -1030,22 +1142,24 @@ fn jitter(i: usize) -> f64 {
 /// At most this many points per scatter plot (an even subsample).
 const SCATTER_POINTS: usize = 2500;
 
+/// A scatter plot of the subsample `x`, `y` taken on the ok rows `rows`
+/// ([`Columns::sample_rows`]; a choice factor's points jittered by row).
 fn scatter_svg(
     title: &str,
     x_label: &str,
     y_label: &str,
+    rows: &[usize],
     x: &[f64],
     y: &[f64],
     categories: Option<&[String]>,
 ) -> Result<String> {
-    let n = x.len().min(y.len());
-    let stride = n.div_ceil(SCATTER_POINTS).max(1);
-    let pts: Vec<(f64, f64)> = (0..n)
-        .step_by(stride)
-        .filter(|&i| x[i].is_finite() && y[i].is_finite())
-        .map(|i| match categories {
-            Some(_) => (x[i] + 0.5 * jitter(i), y[i]),
-            None => (x[i], y[i]),
+    let pts: Vec<(f64, f64)> = rows
+        .iter()
+        .zip(x.iter().zip(y))
+        .filter(|(_, (x, y))| x.is_finite() && y.is_finite())
+        .map(|(&i, (&x, &y))| match categories {
+            Some(_) => (x + 0.5 * jitter(i), y),
+            None => (x, y),
         })
         .collect();
     let (x0, x1) = match categories {
