@@ -4,14 +4,21 @@
 //! Scenarios are processed in fixed-size chunks of [`CHUNK`] indices. Within
 //! a chunk, rayon simulates the scenarios in parallel and collects them in
 //! index order; the chunk's rows are then written and summarised in index
-//! order on the calling thread, and the per-chunk [`StudySummary`]s are
-//! merged in chunk order. Chunk boundaries depend only on the sample count,
-//! so both files are the same whatever the number of threads.
+//! order on the calling thread. The summary is folded in two levels: chunk
+//! summaries in chunk order into their block's ([`BLOCK_CHUNKS`] chunks),
+//! block summaries in block order into the run's. The grouping depends
+//! only on the sample count and [`Layout`], so both files are the same
+//! whatever the number of threads, and a sharded run ([`RunOptions::shard`],
+//! whole blocks) merged by [`crate::shard::merge_shards`] is the same as the
+//! unsharded one, though floating-point moment merges do not associate.
 //!
-//! Output files are written to temporary files inside the output directory
-//! ([`crate::output`]) and renamed into place only when the whole run has
-//! succeeded, so an error leaves nothing partial behind (and a directory the
-//! run created is removed again if it is still empty).
+//! The rows go to a known-name partial file in the output directory and a
+//! checkpoint follows about once a second ([`crate::checkpoint`]), so a
+//! killed run can be resumed ([`RunOptions::resume`]). When the whole run
+//! has succeeded the partial file is renamed to `scenarios.csv` beside an
+//! atomically written `summary.json` ([`crate::output`]); an error removes
+//! the partial files and the checkpoint, so it leaves nothing behind (and a
+//! directory the run created is removed again if it is still empty).
 //!
 //! Scenarios whose value of a varied parameter was clamped into its valid
 //! range ([`crate::study::Varied::clamp`]) are counted per parameter, in the

@@ -5,7 +5,8 @@
 //! is capped ([`SKETCH_MAX_BUCKETS`] per sign).
 //!
 //! Parallel use: an engine builds one [`StudySummary`] per chunk of scenarios
-//! and merges them **in chunk order**. Counts, proportions, label counts and
+//! and merges them **in a fixed order and grouping** (the engine: chunks in
+//! order into blocks, blocks in order into the run). Counts, proportions, label counts and
 //! the quantile sketch merge exactly (integer counters; the merged sketch is
 //! bit-identical to the sketch of the whole sequence, whatever the chunking
 //! or the merge order). The floating-point moments (mean, sd) merge by Chan et
