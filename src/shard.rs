@@ -687,6 +687,9 @@ fn write_merged(
         .map_err(|e| Error::io("cannot write", &summary_path, e))?;
     csv.commit()?;
     json_file.commit()?;
+    // OUT is now one whole run: a sidecar left there by a shard run would
+    // no longer describe its files.
+    let _ = std::fs::remove_file(out.join(SIDECAR));
     Ok(MergeResult {
         samples: base.samples,
         shards: shards.len() as u64,

@@ -192,7 +192,11 @@ fn merged_shards_are_the_unsharded_run_exactly() {
 fn the_same_seed_gives_the_same_bytes_on_any_threads() {
     let root = tempfile::tempdir().unwrap();
     let file = root.path().join("tiny.toml");
-    std::fs::write(&file, tiny_text(300, 4, 0.6)).unwrap();
+    // Three chunks of 4096 and a ragged one, of 4 ms scenarios.
+    let text = tiny_text(3 * 4096 + 100, 4, 0.6)
+        .replace("sim_duration_ms = 20", "sim_duration_ms = 4")
+        .replace("settle_ms = 10", "settle_ms = 0");
+    std::fs::write(&file, text).unwrap();
     for threads in ["1", "2"] {
         cli(root.path())
             .args([
