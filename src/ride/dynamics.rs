@@ -42,7 +42,8 @@ pub struct RideState<T> {
     pub q: [T; N_DOF],
     pub v: [T; N_DOF],
     /// Weighting-filter state of each channel (chest x, y, z, head x, y, z).
-    pub filter: [[T; FILTER_STATE]; N_CHANNELS],
+    /// (Not `filter`: a reserved word in WGSL, whose twin has this name.)
+    pub filter_state: [[T; FILTER_STATE]; N_CHANNELS],
     /// Sum of the current decimation block's samples, per channel.
     pub block: [T; N_CHANNELS],
     /// Running Σ a_w² of the weighted samples, per channel.
@@ -64,7 +65,7 @@ impl<T: Real> RideState<T> {
         RideState {
             q: s.q0,
             v: [z; N_DOF],
-            filter: [[z; FILTER_STATE]; N_CHANNELS],
+            filter_state: [[z; FILTER_STATE]; N_CHANNELS],
             block: [z; N_CHANNELS],
             sum_sq: [z; N_CHANNELS],
             weighted: [z; N_CHANNELS],
@@ -235,7 +236,7 @@ pub fn weigh<T: Real>(s: &RideSetup<T>, st: &mut RideState<T>, rep: &RideReport<
     if (i + 1).is_multiple_of(s.decimation) {
         let inv = T::one() / T::of(s.decimation as f64);
         for c in 0..N_CHANNELS {
-            let y = s.filters[c].push(&mut st.filter[c], st.block[c] * inv);
+            let y = s.filters[c].push(&mut st.filter_state[c], st.block[c] * inv);
             st.sum_sq[c] = st.sum_sq[c] + y * y;
             st.weighted[c] = y;
             st.block[c] = T::zero();

@@ -22,6 +22,8 @@ pub const MAX_SECTIONS: usize = 4;
 pub const FILTER_STATE: usize = 2 * MAX_SECTIONS;
 
 /// A weighting filter's coefficients, padded to [`MAX_SECTIONS`] sections.
+/// `#[repr(C)]`: the GPU set-up (`chairsim::gpu::GpuRideSetup`) holds it.
+#[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StreamingWeighting<T> {
     /// Numerators b0, b1, b2 of each section.
@@ -29,6 +31,10 @@ pub struct StreamingWeighting<T> {
     /// Denominators a1, a2 of each section (a0 = 1).
     pub a: [[T; 2]; MAX_SECTIONS],
 }
+
+// SAFETY: `#[repr(C)]` with only arrays of `T`: no padding, any bits valid.
+unsafe impl bytemuck::Zeroable for StreamingWeighting<f32> {}
+unsafe impl bytemuck::Pod for StreamingWeighting<f32> {}
 
 impl StreamingWeighting<f64> {
     /// The digital weighting `w` for sample rate `fs_hz` (refused below the

@@ -230,12 +230,23 @@ pub fn limits(p: &RideParams<f64>, s: &RideSetup<f64>) -> Limits {
 /// step's report.
 pub type Observer<'a, T> = dyn FnMut(&RideSetup<T>, u32, &RideState<T>, &RideReport<T>) + 'a;
 
-/// Runs one scenario to completion.
-pub fn simulate<T: Real>(params: &RideParams<T>, tables: &RideTables<T>) -> RideOutcome<T> {
+/// The scenario's set-up in the engine's float type and its stability
+/// limits, both derived in f64 (`RideSetup::new`, [`limits`]) and the set-up
+/// cast: what [`simulate`] integrates from, and what the GPU engine uploads.
+pub fn scenario_setup<T: Real>(
+    params: &RideParams<T>,
+    tables: &RideTables<T>,
+) -> (RideSetup<T>, Limits) {
     let p = params.to_f64();
     let s64 = RideSetup::new(&p, tables);
     let lim = limits(&p, &s64);
-    run_setup(&s64.cast(), &lim, tables, 0, &mut |_, _, _, _| {})
+    (s64.cast(), lim)
+}
+
+/// Runs one scenario to completion.
+pub fn simulate<T: Real>(params: &RideParams<T>, tables: &RideTables<T>) -> RideOutcome<T> {
+    let (s, lim) = scenario_setup(params, tables);
+    run_setup(&s, &lim, tables, 0, &mut |_, _, _, _| {})
 }
 
 /// Runs one scenario and records a trace row (see [`RIDE_TRACE_COLUMNS`])
@@ -245,12 +256,10 @@ pub fn simulate_traced<T: Real>(
     tables: &RideTables<T>,
     every_steps: usize,
 ) -> (RideOutcome<T>, Vec<Vec<f64>>) {
-    let p = params.to_f64();
-    let s64 = RideSetup::new(&p, tables);
-    let lim = limits(&p, &s64);
+    let (s, lim) = scenario_setup(params, tables);
     let mut rows = Vec::new();
     let out = run_setup(
-        &s64.cast(),
+        &s,
         &lim,
         tables,
         every_steps.max(1),

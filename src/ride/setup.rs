@@ -295,12 +295,18 @@ pub fn tandem<T: Real>(xs: &[T], zs: &[T], x: T, r: T, half: T) -> (T, T) {
 }
 
 /// A point's displacement rows: d(X, Y, Z) = (x·q, y·q, z·q).
+/// `#[repr(C)]`: the GPU set-up (`chairsim::gpu::GpuRideSetup`) holds it.
+#[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PointJ<T> {
     pub x: [T; N_DOF],
     pub y: [T; N_DOF],
     pub z: [T; N_DOF],
 }
+
+// SAFETY: `#[repr(C)]` with only arrays of `T`: no padding, any bits valid.
+unsafe impl bytemuck::Zeroable for PointJ<f32> {}
+unsafe impl bytemuck::Pod for PointJ<f32> {}
 
 /// A lumped body: mass, CG (chair frame), inertia about the CG, and the rows
 /// of its CG displacement and absolute pitch/roll.
