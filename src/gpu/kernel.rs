@@ -78,7 +78,7 @@ pub struct CrashKernel {
     steps_per_dispatch: Option<u32>,
 }
 
-fn pipeline(
+pub(super) fn pipeline(
     gpu: &Gpu,
     layout: Option<&wgpu::PipelineLayout>,
     module: &wgpu::ShaderModule,
@@ -98,14 +98,19 @@ fn pipeline(
 /// A buffer holding `bytes`. Written through the queue rather than mapped
 /// at creation: on a lost device a mapping panics inside wgpu, a queue
 /// write only reports an error to the scope.
-fn upload(gpu: &Gpu, label: &str, bytes: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
+pub(super) fn upload(
+    gpu: &Gpu,
+    label: &str,
+    bytes: &[u8],
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
     let size = (bytes.len() as u64).next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT);
     let b = buffer(gpu, label, size, usage | wgpu::BufferUsages::COPY_DST);
     gpu.queue.write_buffer(&b, 0, bytes);
     b
 }
 
-fn storage(gpu: &Gpu, label: &str, bytes: &[u8]) -> wgpu::Buffer {
+pub(super) fn storage(gpu: &Gpu, label: &str, bytes: &[u8]) -> wgpu::Buffer {
     upload(
         gpu,
         label,
@@ -114,7 +119,7 @@ fn storage(gpu: &Gpu, label: &str, bytes: &[u8]) -> wgpu::Buffer {
     )
 }
 
-fn buffer(gpu: &Gpu, label: &str, size: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
+pub(super) fn buffer(gpu: &Gpu, label: &str, size: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
     gpu.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some(label),
         size,
@@ -123,7 +128,7 @@ fn buffer(gpu: &Gpu, label: &str, size: u64, usage: wgpu::BufferUsages) -> wgpu:
     })
 }
 
-fn staging(gpu: &Gpu, size: u64) -> wgpu::Buffer {
+pub(super) fn staging(gpu: &Gpu, size: u64) -> wgpu::Buffer {
     buffer(
         gpu,
         "staging",
@@ -133,7 +138,7 @@ fn staging(gpu: &Gpu, size: u64) -> wgpu::Buffer {
 }
 
 /// Workgroups for `n` invocations.
-fn workgroups(n: usize) -> u32 {
+pub(super) fn workgroups(n: usize) -> u32 {
     (n as u32).div_ceil(WORKGROUP_SIZE)
 }
 
@@ -152,7 +157,10 @@ fn table_words(tables: &Tables<f32>) -> Vec<f32> {
     t
 }
 
-fn layout_entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntry {
+pub(super) fn layout_entry(
+    binding: u32,
+    ty: wgpu::BufferBindingType,
+) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
         visibility: wgpu::ShaderStages::COMPUTE,

@@ -60,12 +60,18 @@
 
 mod context;
 mod kernel;
+mod ride_kernel;
 pub mod shaders;
 
 pub use context::{Gpu, GpuError, GpuInfo};
 pub use kernel::{
     CrashKernel, Globals, LOOP_BUDGET, MAX_BATCH, PhiloxJob, PhiloxKernel, PhiloxResult, Progress,
     TRACKER_WORDS, steps_per_dispatch,
+};
+// The ride model's twin (shaders/ride*.wgsl; docs/ride.md §8.10).
+pub use ride_kernel::{
+    GpuLimits, GpuPolyline, GpuRideSetup, GpuWheel, RIDE_TRACKER_WORDS, RideGlobals, RideKernel,
+    RideProgress, TRACK_LEFT, TRACK_RIGHT, ride_steps_per_dispatch,
 };
 
 /// Invocations per workgroup of every kernel (`@workgroup_size(64)`).

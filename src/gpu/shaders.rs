@@ -38,6 +38,22 @@ pub const PHILOX_FILES: &[ShaderFile] = &[
     shader_file!("philox_blocks.wgsl"),
 ];
 
+/// The ride model kernel (`simulate`), each file the twin of the Rust
+/// module named in its header: ride/setup.rs, ride/profile.rs,
+/// ride/filter.rs, ride/dynamics.rs, ride/outcome.rs, the comfort and
+/// normal-tail functions the outcome reduction calls, ride/mod.rs; vec2.wgsl
+/// for the IEEE classification helpers.
+pub const RIDE_FILES: &[ShaderFile] = &[
+    shader_file!("vec2.wgsl"),
+    shader_file!("ride_setup.wgsl"),
+    shader_file!("ride_profile.wgsl"),
+    shader_file!("ride_filter.wgsl"),
+    shader_file!("ride_dynamics.wgsl"),
+    shader_file!("ride_outcome.wgsl"),
+    shader_file!("ride_comfort.wgsl"),
+    shader_file!("ride.wgsl"),
+];
+
 /// The files concatenated, each introduced by a comment naming it (so a
 /// compiler message's line can be traced back to its file).
 pub fn module_source(files: &[ShaderFile]) -> String {
@@ -62,4 +78,9 @@ pub fn crash_source() -> String {
 /// The Philox test kernel's WGSL source.
 pub fn philox_source() -> String {
     module_source(PHILOX_FILES)
+}
+
+/// The ride kernel's WGSL source.
+pub fn ride_source() -> String {
+    module_source(RIDE_FILES)
 }

@@ -1,0 +1,173 @@
+// Twin of src/ride/dynamics.rs: the forces, the semi-implicit Euler step
+// and the in-step weighting, on the invocation's private state `st` and
+// its set-up setups[si]. Not mirrored: mechanical_energy (tests and traces
+// only).
+
+// The integrated state of one scenario. Host-shared through RideProgress
+// (mirrors `RideState<f32>`, checked by tests/ride_gpu.rs).
+struct RideState {
+    q: Row,
+    v: Row,
+    filter_state: array<array<f32, FILTER_STATE>, N_CHANNELS>,
+    block: Channels,
+    sum_sq: Channels,
+    weighted: Channels,
+}
+
+// What one step computed, for the tracker (RideReport<f32>; private).
+struct RideReport {
+    acc: Row,
+    wheel_x: Wheels,
+    envelope: Wheels,
+    deflection: Wheels,
+    load: Wheels,
+    cushion_n: f32,
+    traction_n: f32,
+    signals: Channels,
+    seat_az: f32,
+}
+
+// RideState::initial: at rest in the set-up's static equilibrium, filters
+// at zero.
+fn initial_state() -> RideState {
+    var st0: RideState;
+    st0.q = setups[si].q0;
+    return st0;
+}
+
+fn dot(a: Row, b: Row) -> f32 {
+    var s = 0.0;
+    for (var i = 0u; i < N_DOF; i++) {
+        s = s + a[i] * b[i];
+    }
+    return s;
+}
+
+// time_of: step i's time, i · dt (not a running sum).
+fn time_of(i: u32) -> f32 {
+    return f32(i) * setups[si].dt;
+}
+
+// forces: the generalised force and the contact report at the state st,
+// step i.
+fn forces(i: u32, rep: ptr<function, RideReport>) -> Row {
+    let s = &setups[si];
+    let q = st.q;
+    let v = st.v;
+    var f = s.q_const;
+    for (var r = 0u; r < N_DOF; r++) {
+        var kq = 0.0;
+        for (var c = 0u; c < N_DOF; c++) {
+            kq = kq + s.kg[r][c] * q[c];
+        }
+        f[r] = f[r] - kq - s.k_diag[r] * q[r] - s.c_diag[r] * v[r];
+    }
+    let compression = -q[Q_PELVIS];
+    var cushion = 0.0;
+    if compression > 0.0 {
+        cushion = max(s.cushion_k * compression - s.cushion_c * v[Q_PELVIS], 0.0);
+    }
+    f[Q_PELVIS] = f[Q_PELVIS] + cushion;
+    (*rep).cushion_n = cushion;
+
+    let travel = s.speed * time_of(i);
+    for (var w = 0u; w < N_WHEELS; w++) {
+        let wh = &s.wheels[w];
+        let xw = wh.x0 + travel + dot(wh.jx, q);
+        let xdot = s.speed + dot(wh.jx, v);
+        let zw = wh.radius + dot(wh.jz, q);
+        let zdot = dot(wh.jz, v);
+        let g = ground(w, xw);
+        let e = g.height;
+        let de = g.slope;
+        let defl = e - zw;
+        // Radial tyre: deflection and rate along the contact normal.
+        let cos_a = 1.0 / sqrt(1.0 + de * de);
+        var load = 0.0;
+        if defl > 0.0 {
+            load = max((wh.stiffness * defl + wh.damping * (de * xdot - zdot)) * cos_a, 0.0);
+        }
+        let lc = load * cos_a;
+        for (var k = 0u; k < N_DOF; k++) {
+            f[k] = f[k] + lc * (wh.jz[k] - de * wh.jx[k]);
+        }
+        (*rep).wheel_x[w] = xw;
+        (*rep).envelope[w] = e;
+        (*rep).deflection[w] = defl;
+        (*rep).load[w] = load;
+    }
+    // The drive's speed loop, traction-limited, at the rear contacts.
+    let cap = s.traction_mu * ((*rep).load[0] + (*rep).load[1]);
+    let traction = min(max(-s.drive_gain * v[Q_X], -cap), cap);
+    for (var k = 0u; k < N_DOF; k++) {
+        f[k] = f[k] + traction * s.drive_row[k];
+    }
+    (*rep).traction_n = traction;
+    return f;
+}
+
+// step: advances st by one step from step index i; returns the report
+// (accelerations and signals at the step's start).
+fn step(i: u32) -> RideReport {
+    let s = &setups[si];
+    var rep: RideReport;
+    let f = forces(i, &rep);
+    var acc: Row;
+    for (var r = 0u; r < N_DOF; r++) {
+        var a = 0.0;
+        for (var c = 0u; c < N_DOF; c++) {
+            a = a + s.mass_inv[r][c] * f[c];
+        }
+        acc[r] = a;
+    }
+    rep.acc = acc;
+
+    // Chest and head signals at this instant.
+    let g = s.gravity;
+    var dq: Row;
+    for (var k = 0u; k < N_DOF; k++) {
+        dq[k] = st.q[k] - s.q0[k];
+    }
+    let tilt = array<f32, 4>(
+        dot(s.chest_pitch, dq),
+        dot(s.chest_roll, dq),
+        dot(s.head_pitch, dq),
+        dot(s.head_roll, dq),
+    );
+    let sd = s.strapdown * g;
+    rep.signals = Channels(
+        dot(s.chest.x, acc) - sd * tilt[0],
+        dot(s.chest.y, acc) - sd * tilt[1],
+        dot(s.chest.z, acc),
+        dot(s.head.x, acc) - sd * tilt[2],
+        dot(s.head.y, acc) - sd * tilt[3],
+        dot(s.head.z, acc),
+    );
+    rep.seat_az = dot(s.seat.z, acc);
+
+    let dt = s.dt;
+    for (var k = 0u; k < N_DOF; k++) {
+        st.v[k] = st.v[k] + acc[k] * dt;
+        st.q[k] = st.q[k] + st.v[k] * dt;
+    }
+    return rep;
+}
+
+// weigh: feeds step i's signals into the weighting filters; every
+// `decimation` steps the block mean is one filter sample, weighted and
+// squared into the running sums.
+fn weigh(rep: RideReport, i: u32) {
+    let s = &setups[si];
+    for (var c = 0u; c < N_CHANNELS; c++) {
+        st.block[c] = st.block[c] + rep.signals[c];
+    }
+    if (i + 1u) % s.decimation == 0u {
+        let inv = 1.0 / f32(s.decimation);
+        for (var c = 0u; c < N_CHANNELS; c++) {
+            let y = push(c, st.block[c] * inv);
+            st.sum_sq[c] = st.sum_sq[c] + y * y;
+            st.weighted[c] = y;
+            st.block[c] = 0.0;
+        }
+    }
+}

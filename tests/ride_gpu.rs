@@ -1,0 +1,941 @@
+//! The WGSL ride kernel held to the CPU ride engine (`ride::simulate::<f32>`).
+//!
+//! * Layout (no adapter needed): naga parses and validates the ride WGSL,
+//!   and every host-shared struct's member names, offsets and size equal
+//!   the `#[repr(C)]` Rust type's; the WGSL constants equal Rust's.
+//! * Agreement: scenarios sampled over the ride parameters' typical ranges
+//!   (ditch, step and combined roads, every obstacle side, both
+//!   accelerometers) on the GPU and on the CPU at f32, output by output.
+//! * Slicing: the outcomes do not depend on the steps per dispatch or the
+//!   batch size, bit for bit.
+//! * `profile = "file"`: road tables on the device (one-sided, and a dense
+//!   bumpy road), and `no_profile` without one.
+//!
+//! Device tests need an adapter (Mesa lavapipe in CI). Without one they skip
+//! with a message, except where `CI` is set (not to "false" or "0"), where
+//! they fail.
+//!
+//! Run: `XDG_RUNTIME_DIR=$(mktemp -d) cargo test --release --test ride_gpu`;
+//! add `-- --nocapture` for the agreement tables and timings, and
+//! `CHAIRSIM_RIDE_GPU_SCENARIOS=20000` for a larger agreement run.
+
+use std::mem::{offset_of, size_of};
+use std::sync::OnceLock;
+
+use chairsim::comfort::{Annoyance, ComfortClass};
+use chairsim::gpu::{
+    Gpu, GpuLimits, GpuPolyline, GpuRideSetup, GpuWheel, RIDE_TRACKER_WORDS, RideGlobals,
+    RideKernel, RideProgress, shaders,
+};
+use chairsim::model::OutputKind;
+use chairsim::params::Kind;
+use chairsim::ride::dynamics::RideState;
+use chairsim::ride::filter::{FILTER_STATE, MAX_SECTIONS, StreamingWeighting};
+use chairsim::ride::outcome::{self, RIDE_OUTPUTS, RideOutcome};
+use chairsim::ride::params::{
+    ACCEL_STRAPDOWN, PROFILE_COMBINED, PROFILE_DITCH, PROFILE_FILE, PROFILE_STEP, SIDE_LEFT,
+};
+use chairsim::ride::profile::{MAX_VERTICES, builtin_track};
+use chairsim::ride::setup::{self, PointJ, RideSetup};
+use chairsim::ride::{Limits, RIDE_PARAMS, RideParams, RideTables, limits, simulate};
+use chairsim::rng::Philox;
+
+// ---------------------------------------------------------------------------
+// Layout: naga reflection of the WGSL against the Rust types.
+
+fn parse(source: &str) -> naga::Module {
+    naga::front::wgsl::parse_str(source).unwrap_or_else(|e| panic!("{}", e.emit_to_string(source)))
+}
+
+fn ride_module() -> naga::Module {
+    parse(&shaders::ride_source())
+}
+
+/// (member name, offset) of a WGSL struct, and its size.
+fn wgsl_struct(module: &naga::Module, name: &str) -> (Vec<(String, u32)>, u32) {
+    for (_, ty) in module.types.iter() {
+        if ty.name.as_deref() != Some(name) {
+            continue;
+        }
+        if let naga::TypeInner::Struct { members, span } = &ty.inner {
+            let m = members
+                .iter()
+                .map(|m| (m.name.clone().unwrap_or_default(), m.offset))
+                .collect();
+            return (m, *span);
+        }
+    }
+    panic!("no WGSL struct `{name}`");
+}
+
+/// Checks a WGSL struct against (name, offset) pairs and a size from Rust.
+fn check_struct(module: &naga::Module, name: &str, rust: &[(&str, usize)], rust_size: usize) {
+    let (members, span) = wgsl_struct(module, name);
+    let wgsl: Vec<(&str, usize)> = members
+        .iter()
+        .map(|(n, o)| (n.as_str(), *o as usize))
+        .collect();
+    assert_eq!(
+        wgsl.iter().map(|m| m.0).collect::<Vec<_>>(),
+        rust.iter().map(|m| m.0).collect::<Vec<_>>(),
+        "{name}: WGSL member names and order differ from Rust"
+    );
+    for (w, r) in wgsl.iter().zip(rust) {
+        assert_eq!(
+            w.1, r.1,
+            "{name}.{}: WGSL offset {} vs Rust {}",
+            w.0, w.1, r.1
+        );
+    }
+    assert_eq!(
+        span as usize, rust_size,
+        "{name}: WGSL size {span} vs Rust {rust_size}"
+    );
+}
+
+/// Top-level field names of a `#[derive(Debug)]` struct value, in
+/// declaration order.
+fn debug_field_names(text: &str) -> Vec<String> {
+    let body = &text[text.find('{').expect("a struct") + 1..text.rfind('}').unwrap()];
+    let mut names = Vec::new();
+    let mut depth = 0;
+    let mut start = 0;
+    for (i, ch) in body.char_indices() {
+        match ch {
+            '[' | '{' | '(' => depth += 1,
+            ']' | '}' | ')' => depth -= 1,
+            ':' if depth == 0 => {
+                let name = body[start..i].trim().trim_start_matches(',').trim();
+                names.push(name.to_string());
+            }
+            ',' if depth == 0 => start = i,
+            _ => {}
+        }
+    }
+    names
+}
+
+macro_rules! fields {
+    ($t:ty; $($f:ident),* $(,)?) => {
+        vec![$((stringify!($f), offset_of!($t, $f))),*]
+    };
+}
+
+fn names(rows: &[(&str, usize)]) -> Vec<String> {
+    rows.iter().map(|r| r.0.to_string()).collect()
+}
+
+/// The default scenario's f32 set-up and limits.
+fn default_setup() -> (RideSetup<f32>, Limits) {
+    chairsim::ride::scenario_setup(
+        &RideParams::defaults().cast::<f32>(),
+        &RideTables::<f32>::default(),
+    )
+}
+
+#[test]
+fn the_ride_kernel_parses_and_validates() {
+    let source = shaders::ride_source();
+    let module = parse(&source);
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::empty(),
+    )
+    .validate(&module)
+    .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&source)));
+    // Every file of the kernel is in the module, in order.
+    let mut at = 0;
+    for f in shaders::RIDE_FILES {
+        let header = format!("// ---- shaders/{} ----", f.name);
+        at += source[at..].find(&header).expect(f.name);
+    }
+}
+
+#[test]
+fn the_setup_mirrors_ride_setup_field_for_field() {
+    let module = ride_module();
+    let rust = fields!(GpuRideSetup;
+        dt, steps, decimation, speed, gravity, mass_inv, kg, q_const, k_diag, c_diag,
+        cushion_k, cushion_c, wheels, drive_gain, traction_mu, drive_row, chest, head, seat,
+        chest_pitch, chest_roll, head_pitch, head_roll, strapdown, filters, left, right,
+        from_file, q0, invalid,
+    );
+    check_struct(&module, "RideSetup", &rust, size_of::<GpuRideSetup>());
+    // The list above is GpuRideSetup's, field for field, and those are
+    // RideSetup's fields in RideSetup's order, less the host-only ones.
+    let (s, _) = default_setup();
+    let g = GpuRideSetup::new(&s);
+    assert_eq!(debug_field_names(&format!("{g:?}")), names(&rust));
+    let host_only = [
+        "filter_rate_hz",
+        "free",
+        "mass",
+        "gz",
+        "road_length",
+        "total_mass",
+        "cg",
+        "bodies",
+    ];
+    let full: Vec<String> = debug_field_names(&format!("{s:?}"))
+        .into_iter()
+        .filter(|n| !host_only.contains(&n.as_str()))
+        .collect();
+    assert_eq!(full, names(&rust));
+
+    let wheel = fields!(GpuWheel; radius, stiffness, damping, half_contact, x0, track, jx, jz);
+    check_struct(&module, "Wheel", &wheel, size_of::<GpuWheel>());
+    assert_eq!(
+        debug_field_names(&format!("{:?}", g.wheels[0])),
+        names(&wheel)
+    );
+    let rust_wheel: Vec<String> = debug_field_names(&format!("{:?}", s.wheels[0]))
+        .into_iter()
+        .filter(|n| n != "static_load")
+        .collect();
+    assert_eq!(rust_wheel, names(&wheel));
+
+    let poly = fields!(GpuPolyline; x, z, len);
+    check_struct(&module, "Polyline", &poly, size_of::<GpuPolyline>());
+    assert_eq!(debug_field_names(&format!("{:?}", s.left)), names(&poly));
+
+    let point = fields!(PointJ<f32>; x, y, z);
+    check_struct(&module, "PointJ", &point, size_of::<PointJ<f32>>());
+    let weighting = fields!(StreamingWeighting<f32>; b, a);
+    check_struct(
+        &module,
+        "StreamingWeighting",
+        &weighting,
+        size_of::<StreamingWeighting<f32>>(),
+    );
+    assert_eq!(
+        debug_field_names(&format!("{:?}", s.filters[0])),
+        names(&weighting)
+    );
+
+    // The copy is the set-up's values, unrounded.
+    assert_eq!(g.mass_inv, s.mass_inv);
+    assert_eq!(g.wheels[3].jz, s.wheels[3].jz);
+    assert_eq!(g.left.len as usize, s.left.len);
+    assert_eq!(g.left.x, s.left.x);
+    assert_eq!(g.invalid, outcome::STATUS_OK);
+}
+
+#[test]
+fn the_state_outcome_limits_and_kernel_structs_mirror_the_rust_layout() {
+    let module = ride_module();
+    let state = fields!(RideState<f32>; q, v, filter_state, block, sum_sq, weighted);
+    check_struct(&module, "RideState", &state, size_of::<RideState<f32>>());
+    let (s, lim) = default_setup();
+    let st = RideState::initial(&s);
+    assert_eq!(debug_field_names(&format!("{st:?}")), names(&state));
+
+    let out = {
+        let mut v = Vec::new();
+        for (k, spec) in RIDE_OUTPUTS.iter().enumerate() {
+            v.push((spec.name, 4 * k));
+        }
+        v
+    };
+    // The registry's order is the struct's (one f32 per output, no padding).
+    let mut o = RideOutcome::<f32>::default();
+    o.head_av = 1.0;
+    let j = RIDE_OUTPUTS
+        .iter()
+        .position(|s| s.name == "head_av")
+        .unwrap();
+    assert_eq!(
+        offset_of!(RideOutcome<f32>, head_av),
+        4 * j,
+        "RIDE_OUTPUTS order"
+    );
+    assert_eq!(
+        debug_field_names(&format!("{o:?}")),
+        names(&out),
+        "RideOutcome fields vs RIDE_OUTPUTS"
+    );
+    check_struct(&module, "RideOutcome", &out, size_of::<RideOutcome<f32>>());
+
+    let limits_rows = fields!(GpuLimits; roll, pitch_up, pitch_down, slip_up, slip_down);
+    check_struct(&module, "Limits", &limits_rows, size_of::<GpuLimits>());
+    assert_eq!(debug_field_names(&format!("{lim:?}")), names(&limits_rows));
+
+    let globals = fields!(RideGlobals;
+        n_scenarios, step_begin, step_end, n_left, n_right, pad0, pad1, pad2);
+    check_struct(&module, "RideGlobals", &globals, size_of::<RideGlobals>());
+    let progress = fields!(RideProgress; state, tracker, step, status, finished, pad0);
+    check_struct(
+        &module,
+        "RideProgress",
+        &progress,
+        size_of::<RideProgress>(),
+    );
+    // The tracker is opaque to the host: only its size must agree.
+    let (tracker, span) = wgsl_struct(&module, "Tracker");
+    assert_eq!(span as usize, 4 * RIDE_TRACKER_WORDS);
+    // Its fields are the Rust Tracker's (private: named here).
+    assert_eq!(
+        tracker.iter().map(|m| m.0.as_str()).collect::<Vec<_>>(),
+        [
+            "pitch_extreme",
+            "roll_extreme",
+            "pitch_min",
+            "pitch_max",
+            "load_min",
+            "lift_off"
+        ]
+    );
+}
+
+/// The text of a WGSL `const NAME ... = VALUE;` line, VALUE trimmed.
+fn wgsl_const_text(source: &str, name: &str) -> String {
+    for line in source.lines() {
+        let Some(rest) = line.strip_prefix("const ") else {
+            continue;
+        };
+        let Some((lhs, rhs)) = rest.split_once('=') else {
+            continue;
+        };
+        let lhs = lhs.split(':').next().unwrap().trim();
+        if lhs == name {
+            return rhs.trim().trim_end_matches(';').trim().to_string();
+        }
+    }
+    panic!("no WGSL constant `{name}` on one line");
+}
+
+/// A scalar WGSL constant (`1u`, `0.48`).
+fn wgsl_scalar(source: &str, name: &str) -> f64 {
+    let t = wgsl_const_text(source, name);
+    t.trim_end_matches('u')
+        .parse()
+        .unwrap_or_else(|_| panic!("{name} = {t}"))
+}
+
+/// A one-line WGSL constant array (`array<f32, 3>(1.4, 1.4, 1.0)`).
+fn wgsl_array(source: &str, name: &str) -> Vec<f64> {
+    let t = wgsl_const_text(source, name);
+    let inner = &t[t.rfind('(').unwrap() + 1..t.rfind(')').unwrap()];
+    inner
+        .split(',')
+        .filter(|s| !s.trim().is_empty())
+        .map(|s| s.trim().parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn wgsl_constants_equal_the_rust_constants() {
+    use setup::*;
+    let src = shaders::ride_source();
+    let exact: &[(&str, f64)] = &[
+        ("N_DOF", N_DOF as f64),
+        ("Q_Z", Q_Z as f64),
+        ("Q_PITCH", Q_PITCH as f64),
+        ("Q_ROLL", Q_ROLL as f64),
+        ("Q_PELVIS", Q_PELVIS as f64),
+        ("Q_SPINE", Q_SPINE as f64),
+        ("Q_CHEST_PITCH", Q_CHEST_PITCH as f64),
+        ("Q_CHEST_ROLL", Q_CHEST_ROLL as f64),
+        ("Q_NECK", Q_NECK as f64),
+        ("Q_HEAD_PITCH", Q_HEAD_PITCH as f64),
+        ("Q_HEAD_ROLL", Q_HEAD_ROLL as f64),
+        ("Q_X", Q_X as f64),
+        ("N_WHEELS", N_WHEELS as f64),
+        ("N_CHANNELS", N_CHANNELS as f64),
+        ("MAX_SECTIONS", MAX_SECTIONS as f64),
+        ("FILTER_STATE", FILTER_STATE as f64),
+        ("MAX_VERTICES", MAX_VERTICES as f64),
+        ("TRACK_LEFT", chairsim::gpu::TRACK_LEFT as f64),
+        ("TRACK_RIGHT", chairsim::gpu::TRACK_RIGHT as f64),
+        ("STATUS_OK", outcome::STATUS_OK as f64),
+        ("STATUS_NONFINITE", outcome::STATUS_NONFINITE as f64),
+        ("STATUS_UNSTABLE", outcome::STATUS_UNSTABLE as f64),
+        ("STATUS_NO_PROFILE", outcome::STATUS_NO_PROFILE as f64),
+        ("N_COMFORT_CLASSES", ComfortClass::ALL.len() as f64),
+        ("PI", std::f64::consts::PI),
+    ];
+    for &(name, rust) in exact {
+        assert_eq!(wgsl_scalar(&src, name), rust, "{name}");
+    }
+    assert_eq!(outcome::COMFORT_CLASSES.len(), ComfortClass::ALL.len());
+    // Constants the device uses in f32: equal to Rust's f64 rounded to f32.
+    let f32_eq = |name: &str, w: f64, r: f64| {
+        assert_eq!(w as f32, r as f32, "{name}: WGSL {w} vs Rust {r}");
+    };
+    let m = Annoyance::SEED_001;
+    let sigma = m.sigma();
+    let y_lo = m.lower_limit.ln().max(-m.b / m.a);
+    let y_hi = ((1.0 - m.b) / m.a).max(y_lo);
+    for (name, rust) in [
+        ("ANNOYANCE_A", m.a),
+        ("ANNOYANCE_B", m.b),
+        ("ANNOYANCE_SIGMA", sigma),
+        ("ANNOYANCE_Y_LO", y_lo),
+        ("ANNOYANCE_Y_HI", y_hi),
+    ] {
+        f32_eq(name, wgsl_scalar(&src, name), rust);
+    }
+    let k = chairsim::comfort::iso2631::HEALTH_SEATED.k;
+    let wk = wgsl_array(&src, "HEALTH_SEATED_K");
+    assert_eq!(wk.len(), 3);
+    for i in 0..3 {
+        f32_eq("HEALTH_SEATED_K", wk[i], k[i]);
+    }
+    let (lo, hi) = (
+        wgsl_array(&src, "COMFORT_LO"),
+        wgsl_array(&src, "COMFORT_HI"),
+    );
+    for (c, class) in ComfortClass::ALL.iter().enumerate() {
+        let (l, h) = class.range();
+        f32_eq("COMFORT_LO", lo[c], l);
+        if c + 1 < ComfortClass::ALL.len() {
+            f32_eq("COMFORT_HI", hi[c], h);
+        } else {
+            assert!(h.is_infinite(), "the last class is open above");
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Device tests.
+
+/// The shared device and compiled kernel, or `None` (skip) without an
+/// adapter outside CI.
+fn device() -> Option<&'static (Gpu, RideKernel)> {
+    static DEVICE: OnceLock<Option<(Gpu, RideKernel)>> = OnceLock::new();
+    DEVICE
+        .get_or_init(|| {
+            let ci = std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "false" && v != "0");
+            let gpu = match Gpu::new() {
+                Ok(g) => g,
+                Err(e) if ci => panic!("CI is set and there is no GPU adapter: {e}"),
+                Err(e) => {
+                    use std::io::Write;
+                    let _ = writeln!(std::io::stderr(), "skipping the ride GPU tests: {e}");
+                    return None;
+                }
+            };
+            eprintln!(
+                "ride GPU tests on {} ({}, {}, {})",
+                gpu.info.name, gpu.info.backend, gpu.info.device_type, gpu.info.driver
+            );
+            let t0 = std::time::Instant::now();
+            let kernel = RideKernel::new(&gpu).unwrap_or_else(|e| panic!("{e}"));
+            eprintln!(
+                "ride kernel compiled in {:.1} s",
+                t0.elapsed().as_secs_f64()
+            );
+            Some((gpu, kernel))
+        })
+        .as_ref()
+}
+
+fn cpu_f32(params: &[RideParams<f64>], tables: &RideTables<f64>) -> Vec<RideOutcome<f32>> {
+    use rayon::prelude::*;
+    let t = tables.cast::<f32>();
+    params
+        .par_iter()
+        .map(|p| simulate(&p.cast::<f32>(), &t))
+        .collect()
+}
+
+fn gpu_f32(
+    kernel: &RideKernel,
+    params: &[RideParams<f64>],
+    tables: &RideTables<f64>,
+) -> Vec<RideOutcome<f32>> {
+    let p: Vec<RideParams<f32>> = params.iter().map(|p| p.cast()).collect();
+    kernel
+        .simulate(&p, &tables.cast())
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// `n` scenarios over the ride parameters' typical ranges (RIDE_PARAMS
+/// typical_min..typical_max, uniform; Philox, seed 2631): every road with
+/// an obstacle (ditch, step, combined), every obstacle side, both
+/// accelerometers. Two kinds of parameter are set apart:
+///
+/// * the run's length, a cost and not a code path: `duration_s = 0` (the
+///   whole road) and the road's level lengths drawn as times at the
+///   scenario's speed (run-ins 0.3–1 s, the step's top 0.3–1 s, run-outs
+///   a wheelbase and a rear wheel radius plus 0.2–0.6 s, so every wheel
+///   crosses every obstacle) rather than 1–5 m, which at the slower speeds
+///   would mean minutes of ride per scenario;
+/// * the branches a typical range never reaches: every fourth scenario has
+///   the ideal drive (`drive_time_constant_s = 0`, the lag pinned), every
+///   fourth (another) rigid circles (contact lengths 0, one envelope).
+fn typical_scenarios(n: u64) -> Vec<RideParams<f64>> {
+    let g = Philox::new(2631);
+    let profiles = [PROFILE_DITCH, PROFILE_STEP, PROFILE_COMBINED];
+    (0..n)
+        .map(|i| {
+            let mut p = RideParams::defaults();
+            let mut u = {
+                let mut d = 0u32;
+                move || {
+                    d += 1;
+                    g.uniform(0, i, d - 1)
+                }
+            };
+            for spec in RIDE_PARAMS {
+                let x = u();
+                let v = match spec.kind {
+                    Kind::Choice(values) => match spec.name {
+                        "profile" => profiles[(x * 3.0) as usize % 3] as f64,
+                        _ => ((x * values.len() as f64) as usize % values.len()) as f64,
+                    },
+                    _ => spec.typical_min + x * (spec.typical_max - spec.typical_min),
+                };
+                assert!(p.set(spec.name, v), "{}", spec.name);
+            }
+            let v = p.speed_mps;
+            let mut time = |lo: f64, hi: f64| v * (lo + (hi - lo) * u());
+            p.duration_s = 0.0;
+            p.ditch_run_in_m = time(0.3, 1.0).max(0.2);
+            p.step_run_in_m = time(0.3, 1.0).max(0.2);
+            p.step_length_m = time(0.3, 1.0).max(0.05);
+            let clear = p.wheelbase_m + p.rear_wheel_radius_m;
+            p.ditch_run_out_m = clear + time(0.2, 0.6);
+            p.step_run_out_m = clear + time(0.2, 0.6);
+            match i % 4 {
+                1 => p.drive_time_constant_s = 0.0,
+                2 => {
+                    p.rear_tyre_contact_length_m = 0.0;
+                    p.castor_tyre_contact_length_m = 0.0;
+                }
+                _ => {}
+            }
+            p
+        })
+        .collect()
+}
+
+/// The absolute floor of an output's tolerance, by unit.
+fn abs_floor(unit: &str) -> f64 {
+    match unit {
+        "m/s^2" => 1e-3,
+        "deg" => 0.01,
+        "%" => 0.01,
+        "N" => 0.5,
+        _ => 0.0,
+    }
+}
+
+/// Agreement of one output between the CPU and the GPU.
+struct Agreement {
+    name: &'static str,
+    within: usize,
+    n: usize,
+    max_abs: f64,
+    max_rel: f64,
+    worst: usize,
+}
+
+/// Whether output `j` of two outcomes agrees: reals within 1e-3 relative
+/// or the unit's floor, labels and booleans equal.
+fn agrees(j: usize, x: f64, y: f64) -> bool {
+    let spec = &RIDE_OUTPUTS[j];
+    match spec.kind {
+        OutputKind::Real => {
+            (x - y).abs() <= (1e-3 * x.abs()).max(abs_floor(spec.unit))
+                || (x.is_nan() && y.is_nan())
+        }
+        _ => x == y,
+    }
+}
+
+fn agreement(cpu: &[RideOutcome<f32>], gpu: &[RideOutcome<f32>]) -> Vec<Agreement> {
+    let n = cpu.len();
+    let mut rows = Vec::new();
+    for (j, spec) in RIDE_OUTPUTS.iter().enumerate() {
+        let mut a = Agreement {
+            name: spec.name,
+            within: 0,
+            n,
+            max_abs: 0.0,
+            max_rel: 0.0,
+            worst: 0,
+        };
+        for k in 0..n {
+            let (x, y) = (cpu[k].values()[j], gpu[k].values()[j]);
+            if agrees(j, x, y) {
+                a.within += 1;
+            }
+            let d = (x - y).abs();
+            if d > a.max_abs {
+                a.max_abs = d;
+                a.worst = k;
+            }
+            if x != 0.0 {
+                a.max_rel = a.max_rel.max(d / x.abs());
+            }
+        }
+        rows.push(a);
+    }
+    rows
+}
+
+fn print_table(what: &str, rows: &[Agreement]) {
+    eprintln!("{what}: GPU vs CPU f32, {} scenarios", rows[0].n);
+    eprintln!(
+        "  {:<24} {:>9} {:>11} {:>11} {:>7}",
+        "output", "within", "max |Δ|", "max rel", "worst"
+    );
+    for a in rows {
+        eprintln!(
+            "  {:<24} {:>8.2}% {:>11.3e} {:>11.3e} {:>7}",
+            a.name,
+            100.0 * a.within as f64 / a.n as f64,
+            a.max_abs,
+            a.max_rel,
+            a.worst
+        );
+    }
+}
+
+fn output(name: &str) -> usize {
+    RIDE_OUTPUTS.iter().position(|s| s.name == name).unwrap()
+}
+
+/// Whether the CPU's a_v lies within tolerance of a comfort class
+/// boundary, where the class may flip between f32 engines.
+fn near_class_boundary(o: &RideOutcome<f32>) -> bool {
+    let a = (o.chest_av.max(o.head_av)) as f64;
+    ComfortClass::ALL.iter().any(|c| {
+        let (lo, hi) = c.range();
+        [lo, hi]
+            .iter()
+            .any(|&b| b.is_finite() && (a - b).abs() <= (2e-3 * b).max(2e-3))
+    })
+}
+
+/// Scenarios of the agreement test. On lavapipe with two cores (see the
+/// timings it prints) 2000 keep it near 20 s.
+const AGREEMENT_SCENARIOS: u64 = 2000;
+
+#[test]
+fn the_device_agrees_with_the_cpu_engine_over_the_typical_ranges() {
+    let Some((_, kernel)) = device() else {
+        return;
+    };
+    let n = std::env::var("CHAIRSIM_RIDE_GPU_SCENARIOS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(AGREEMENT_SCENARIOS);
+    let params = typical_scenarios(n);
+    let steps: u64 = params
+        .iter()
+        .map(|p| RideSetup::new(p, &RideTables::<f64>::default()).steps as u64)
+        .sum();
+    let tables = RideTables::default();
+    let t0 = std::time::Instant::now();
+    let gpu = gpu_f32(kernel, &params, &tables);
+    let t_gpu = t0.elapsed().as_secs_f64();
+    let t0 = std::time::Instant::now();
+    let cpu = cpu_f32(&params, &tables);
+    let t_cpu = t0.elapsed().as_secs_f64();
+    eprintln!(
+        "{n} scenarios, {steps} steps: GPU {t_gpu:.1} s ({:.0} scenarios/s), \
+         CPU f32 on {} threads {t_cpu:.1} s ({:.0} scenarios/s)",
+        n as f64 / t_gpu,
+        rayon::current_num_threads(),
+        n as f64 / t_cpu
+    );
+    let rows = agreement(&cpu, &gpu);
+    print_table("typical ranges", &rows);
+
+    // The sample is mostly healthy runs (else it would test little).
+    let mut statuses = [0usize; 4];
+    for o in &cpu {
+        statuses[o.status as usize] += 1;
+    }
+    eprintln!(
+        "CPU statuses: {}",
+        outcome::RIDE_STATUSES
+            .iter()
+            .zip(statuses)
+            .map(|(s, c)| format!("{s} {c}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    assert!(
+        statuses[outcome::STATUS_OK as usize] as f64 >= 0.9 * n as f64,
+        "the sample should be mostly healthy scenarios"
+    );
+
+    // The fraction of scenarios with every real output within tolerance.
+    let reals: Vec<usize> = (0..RIDE_OUTPUTS.len())
+        .filter(|&j| matches!(RIDE_OUTPUTS[j].kind, OutputKind::Real))
+        .collect();
+    let all_within = (0..cpu.len())
+        .filter(|&k| {
+            let (x, y) = (cpu[k].values(), gpu[k].values());
+            reals.iter().all(|&j| agrees(j, x[j], y[j]))
+        })
+        .count();
+    let frac = all_within as f64 / n as f64;
+    eprintln!(
+        "every real output within tolerance: {all_within} of {n} ({:.2} %)",
+        100.0 * frac
+    );
+    assert!(frac >= 0.995, "only {:.2} % within", 100.0 * frac);
+
+    // Labels and booleans: identical, but for the comfort class where a_v
+    // sits on a class boundary, and lift-off where the smallest wheel load
+    // is within a newton of zero on both engines (a wheel that barely
+    // leaves the ground).
+    let (class, lift, status) = (
+        output("comfort_class"),
+        output("lift_off"),
+        output("status"),
+    );
+    let load = output("wheel_load_min_n");
+    let mut flips = [0usize; 3];
+    for k in 0..cpu.len() {
+        let (x, y) = (cpu[k].values(), gpu[k].values());
+        if x[class] != y[class] {
+            flips[0] += 1;
+            assert!(
+                near_class_boundary(&cpu[k]),
+                "scenario {k}: comfort class {} vs {} away from a boundary \
+                 (chest_av {}, head_av {})",
+                x[class],
+                y[class],
+                cpu[k].chest_av,
+                cpu[k].head_av
+            );
+        }
+        if x[lift] != y[lift] {
+            flips[1] += 1;
+            assert!(
+                x[load] < 1.0 && y[load] < 1.0,
+                "scenario {k}: lift_off {} vs {} with minimum loads {} and {} N",
+                x[lift],
+                y[lift],
+                x[load],
+                y[load]
+            );
+        }
+        if x[status] != y[status] {
+            flips[2] += 1;
+        }
+    }
+    eprintln!(
+        "near-threshold flips: comfort_class {}, lift_off {}; status differs in {}",
+        flips[0], flips[1], flips[2]
+    );
+    assert_eq!(flips[2], 0, "status must agree");
+    assert!(flips[0] + flips[1] <= n as usize / 200, "too many flips");
+}
+
+#[test]
+fn device_results_do_not_depend_on_the_slicing_or_the_batch() {
+    let Some((_, kernel)) = device() else {
+        return;
+    };
+    let params = typical_scenarios(96);
+    let tables = RideTables::default();
+    let p: Vec<RideParams<f32>> = params.iter().map(|p| p.cast()).collect();
+    let t = tables.cast::<f32>();
+    let reference = kernel.simulate(&p, &t).unwrap_or_else(|e| panic!("{e}"));
+    let other = kernel
+        .clone()
+        .with_steps_per_dispatch(37)
+        .with_batch_size(40)
+        .simulate(&p, &t)
+        .unwrap_or_else(|e| panic!("{e}"));
+    for (k, (a, b)) in reference.iter().zip(&other).enumerate() {
+        let (a, b): (&[u32], &[u32]) = (
+            bytemuck::cast_slice(std::slice::from_ref(a)),
+            bytemuck::cast_slice(std::slice::from_ref(b)),
+        );
+        assert_eq!(a, b, "scenario {k}");
+    }
+}
+
+/// A bumpy road: a sine of 8 mm over a 0.4 m wavelength with a 25 mm
+/// kerb face, sampled every 5 mm, on the left track; level on the right.
+fn bumpy_tables() -> RideTables<f64> {
+    let left: Vec<(f64, f64)> = (0..=800)
+        .flat_map(|i| {
+            let x = i as f64 * 0.005;
+            let z = 0.008 * (2.0 * std::f64::consts::PI * x / 0.4).sin()
+                + if x >= 2.0 { 0.025 } else { 0.0 };
+            if i == 400 {
+                vec![
+                    (x, 0.008 * (2.0 * std::f64::consts::PI * x / 0.4).sin()),
+                    (x, z),
+                ]
+            } else {
+                vec![(x, z)]
+            }
+        })
+        .collect();
+    let right = vec![(0.0, 0.0), (4.0, 0.0)];
+    RideTables::from_tracks(&left, &right).unwrap()
+}
+
+#[test]
+fn the_device_reads_file_profiles() {
+    let Some((_, kernel)) = device() else {
+        return;
+    };
+    // The combined road under the left track only, as a table: the same
+    // run on the device as the built-in road, bit for bit, and the CPU's.
+    let mut builtin = RideParams::defaults();
+    builtin.profile = PROFILE_COMBINED as f64;
+    builtin.obstacle_side = SIDE_LEFT as f64;
+    let line = builtin_track(&builtin).unwrap();
+    let pts: Vec<(f64, f64)> = line
+        .xs()
+        .iter()
+        .copied()
+        .zip(line.zs().iter().copied())
+        .collect();
+    let level = [(0.0, 0.0), (line.end_x(), 0.0)];
+    let one_sided = RideTables::from_tracks(&pts, &level).unwrap();
+    let mut base = typical_scenarios(32);
+    for (i, p) in base.iter_mut().enumerate() {
+        p.profile = PROFILE_COMBINED as f64;
+        p.obstacle_side = SIDE_LEFT as f64;
+        p.accelerometer = (i % 2) as f64;
+    }
+    let as_file: Vec<RideParams<f64>> = base
+        .iter()
+        .map(|b| {
+            let mut p = *b;
+            p.profile = PROFILE_FILE as f64;
+            p
+        })
+        .collect();
+    // The table is the default road's: give every scenario its own built-in
+    // road the same, so that file and built-in runs are the same scenario.
+    let base: Vec<RideParams<f64>> = base
+        .iter()
+        .map(|b| {
+            let mut p = *b;
+            for name in [
+                "ditch_run_in_m",
+                "ditch_width_m",
+                "ditch_depth_m",
+                "step_run_in_m",
+                "step_height_m",
+                "step_length_m",
+                "step_back_height_m",
+                "step_run_out_m",
+            ] {
+                p.set(name, builtin.get(name).unwrap());
+            }
+            p
+        })
+        .collect();
+    let as_file: Vec<RideParams<f64>> = as_file
+        .iter()
+        .zip(&base)
+        .map(|(f, b)| RideParams {
+            profile: f.profile,
+            ..*b
+        })
+        .collect();
+    // Shorter runs: the first 6 s cover the ditch at every typical speed.
+    let shorten = |v: &[RideParams<f64>]| -> Vec<RideParams<f64>> {
+        v.iter()
+            .map(|p| RideParams {
+                duration_s: 6.0,
+                speed_mps: p.speed_mps.max(0.6),
+                ..*p
+            })
+            .collect()
+    };
+    let (base, as_file) = (shorten(&base), shorten(&as_file));
+    let gpu_builtin = gpu_f32(kernel, &base, &RideTables::default());
+    let gpu_file = gpu_f32(kernel, &as_file, &one_sided);
+    let cpu_file = cpu_f32(&as_file, &one_sided);
+    for k in 0..base.len() {
+        assert_eq!(
+            gpu_file[k].values(),
+            gpu_builtin[k].values(),
+            "scenario {k}: file vs built-in on the device"
+        );
+    }
+    let rows = agreement(&cpu_file, &gpu_file);
+    print_table("one-sided file road", &rows);
+    for a in &rows {
+        assert_eq!(a.within, a.n, "{}", a.name);
+    }
+    assert!(gpu_file.iter().all(|o| o.roll_max_deg.abs() > 0.01));
+
+    // A dense table (1602 points): the bisection, the envelope's scan over
+    // ~130 vertices per wheel, and the steps per dispatch that follow.
+    let bumpy = bumpy_tables();
+    let dense: Vec<RideParams<f64>> = as_file
+        .iter()
+        .map(|p| RideParams {
+            duration_s: 3.0,
+            ..*p
+        })
+        .collect();
+    let gpu = gpu_f32(kernel, &dense, &bumpy);
+    let cpu = cpu_f32(&dense, &bumpy);
+    let rows = agreement(&cpu, &gpu);
+    print_table("dense bumpy file road", &rows);
+    for a in &rows {
+        assert_eq!(a.within, a.n, "{}", a.name);
+    }
+    assert!(gpu.iter().all(|o| o.status == 0.0 && o.chest_awz > 0.05));
+
+    // Without a table the scenario reports it, as on the CPU.
+    let missing = gpu_f32(kernel, &as_file[..4], &RideTables::default());
+    let cpu_missing = cpu_f32(&as_file[..4], &RideTables::default());
+    for (g, c) in missing.iter().zip(&cpu_missing) {
+        assert_eq!(g.status, outcome::STATUS_NO_PROFILE as f32);
+        assert_eq!(g.status, c.status);
+    }
+    for a in agreement(&cpu_missing, &missing) {
+        assert_eq!(a.within, a.n, "{}", a.name);
+    }
+}
+
+#[test]
+fn invalid_and_degenerate_scenarios_end_as_on_the_cpu() {
+    let Some((_, kernel)) = device() else {
+        return;
+    };
+    let mut params = Vec::new();
+    // A chair whose combined CG is behind its rear axle cannot stand.
+    let mut p = RideParams::defaults();
+    p.wheelchair_cg_x_m = -0.3;
+    p.seat_x_m = -0.3;
+    params.push(p);
+    // Zero steps.
+    let mut p = RideParams::defaults();
+    p.duration_s = 1e-5;
+    params.push(p);
+    // A strapdown accelerometer on the default ditch, shortened.
+    let mut p = RideParams::defaults();
+    p.accelerometer = ACCEL_STRAPDOWN as f64;
+    p.duration_s = 2.0;
+    p.ditch_run_in_m = 0.3;
+    params.push(p);
+    let tables = RideTables::default();
+    let gpu = gpu_f32(kernel, &params, &tables);
+    let cpu = cpu_f32(&params, &tables);
+    assert_eq!(gpu[0].status, outcome::STATUS_UNSTABLE as f32);
+    assert_eq!(gpu[1].status, outcome::STATUS_OK as f32);
+    // Nothing integrated: the limits and margins are all there is (the
+    // device's f32 `lim · 180/π` against the host's f64 product rounded,
+    // an ulp or two apart).
+    for k in 0..2 {
+        assert_eq!(gpu[k].chest_av, 0.0);
+        assert_eq!(gpu[k].status, cpu[k].status);
+    }
+    let rows = agreement(&cpu, &gpu);
+    for a in &rows {
+        assert_eq!(a.within, a.n, "{}", a.name);
+    }
+    // The limits are the host's, rounded once.
+    let p64 = params[2];
+    let s = RideSetup::new(&p64, &RideTables::<f64>::default());
+    let lim = limits(&p64, &s);
+    let deg = 180.0 / std::f64::consts::PI;
+    assert!((gpu[2].roll_limit_deg as f64 - lim.roll * deg).abs() < 1e-5);
+}
