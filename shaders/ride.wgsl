@@ -13,7 +13,8 @@ struct RideGlobals {
     // Points of the study's left and right road tables (0 when unused).
     n_left: u32,
     n_right: u32,
-    pad0: u32,
+    // Iterations of the canary loop (CANARY_LOOPS, 2).
+    canary: u32,
     pad1: u32,
     pad2: u32,
 }
@@ -213,6 +214,9 @@ fn finish(steps_done: u32, status: u32) -> RideOutcome {
     );
 }
 
+// RideProgress::finished: 0 running, 1 ended (outcome written), FAULTED.
+const FAULTED: u32 = 2u;
+
 fn load(i: u32) {
     st = progress[i].state;
     tracker = progress[i].tracker;
@@ -238,24 +242,50 @@ fn simulate(@builtin(global_invocation_id) gid: vec3<u32>) {
     if globals.step_begin == 0u {
         begin_run();
     } else {
-        load(i);
-        if finished {
+        if progress[i].finished != 0u {
             return;
         }
+        load(i);
         if k != globals.step_begin {
-            atomicAdd(&faults, 1u);
+            fault(i);
             return;
         }
     }
+    var out: RideOutcome;
+    var end = k;
     if !finished {
-        let end = min(globals.step_end, setups[si].steps);
+        end = min(globals.step_end, setups[si].steps);
         run_setup(end);
-        if !finished && k != end {
-            atomicAdd(&faults, 1u);
-        }
     }
     if finished {
-        outcomes[i] = finish(k, status);
+        out = finish(k, status);
+    }
+    if !loops_intact() || (!finished && k != end) {
+        fault(i);
+        return;
+    }
+    if finished {
+        outcomes[i] = out;
     }
     store(i);
+}
+
+// The canary: a loop of `globals.canary` iterations, run last. Lavapipe
+// ends every loop of an invocation once 65 535 iterations have run in
+// total, so a dispatch that met the limit anywhere (in the middle of a
+// step, where no step count would show it) runs fewer.
+fn loops_intact() -> bool {
+    var n = 0u;
+    for (var j = 0u; j < globals.canary; j++) {
+        n += 1u;
+    }
+    return n == globals.canary;
+}
+
+// A scenario whose run is not where the dispatch expects it, or whose
+// loops were cut short: counted once, and left unfinished (its outcome
+// keeps the host's status −1).
+fn fault(i: u32) {
+    atomicAdd(&faults, 1u);
+    progress[i].finished = FAULTED;
 }

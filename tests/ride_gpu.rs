@@ -236,23 +236,21 @@ fn the_state_outcome_limits_and_kernel_structs_mirror_the_rust_layout() {
         }
         v
     };
-    // The registry's order is the struct's (one f32 per output, no padding).
-    let mut o = RideOutcome::<f32>::default();
-    o.head_av = 1.0;
-    let j = RIDE_OUTPUTS
-        .iter()
-        .position(|s| s.name == "head_av")
-        .unwrap();
-    assert_eq!(
-        offset_of!(RideOutcome<f32>, head_av),
-        4 * j,
-        "RIDE_OUTPUTS order"
-    );
+    // The registry's order is the struct's: its Debug field names, and one
+    // f32 per output (no padding), so output k sits at 4k.
+    let o = RideOutcome::<f32>::default();
     assert_eq!(
         debug_field_names(&format!("{o:?}")),
         names(&out),
         "RideOutcome fields vs RIDE_OUTPUTS"
     );
+    assert_eq!(size_of::<RideOutcome<f32>>(), 4 * RIDE_OUTPUTS.len());
+    for (name, offset) in [
+        ("head_av", offset_of!(RideOutcome<f32>, head_av)),
+        ("status", offset_of!(RideOutcome<f32>, status)),
+    ] {
+        assert_eq!(out.iter().find(|r| r.0 == name).unwrap().1, offset);
+    }
     check_struct(&module, "RideOutcome", &out, size_of::<RideOutcome<f32>>());
 
     let limits_rows = fields!(GpuLimits; roll, pitch_up, pitch_down, slip_up, slip_down);
@@ -260,7 +258,7 @@ fn the_state_outcome_limits_and_kernel_structs_mirror_the_rust_layout() {
     assert_eq!(debug_field_names(&format!("{lim:?}")), names(&limits_rows));
 
     let globals = fields!(RideGlobals;
-        n_scenarios, step_begin, step_end, n_left, n_right, pad0, pad1, pad2);
+        n_scenarios, step_begin, step_end, n_left, n_right, canary, pad1, pad2);
     check_struct(&module, "RideGlobals", &globals, size_of::<RideGlobals>());
     let progress = fields!(RideProgress; state, tracker, step, status, finished, pad0);
     check_struct(
@@ -456,10 +454,10 @@ fn gpu_f32(
 ///
 /// * the run's length, a cost and not a code path: `duration_s = 0` (the
 ///   whole road) and the road's level lengths drawn as times at the
-///   scenario's speed (run-ins 0.3–1 s, the step's top 0.3–1 s, run-outs
-///   a wheelbase and a rear wheel radius plus 0.2–0.6 s, so every wheel
-///   crosses every obstacle) rather than 1–5 m, which at the slower speeds
-///   would mean minutes of ride per scenario;
+///   scenario's speed (run-ins 0.2–0.8 s, the step's top 0.2–0.8 s,
+///   run-outs a wheelbase and a rear wheel radius plus 0.1–0.3 s, so every
+///   wheel crosses every obstacle) rather than 1–5 m, which at the slower
+///   speeds would mean a minute of ride per scenario;
 /// * the branches a typical range never reaches: every fourth scenario has
 ///   the ideal drive (`drive_time_constant_s = 0`, the lag pinned), every
 ///   fourth (another) rigid circles (contact lengths 0, one envelope).
@@ -490,12 +488,12 @@ fn typical_scenarios(n: u64) -> Vec<RideParams<f64>> {
             let v = p.speed_mps;
             let mut time = |lo: f64, hi: f64| v * (lo + (hi - lo) * u());
             p.duration_s = 0.0;
-            p.ditch_run_in_m = time(0.3, 1.0).max(0.2);
-            p.step_run_in_m = time(0.3, 1.0).max(0.2);
-            p.step_length_m = time(0.3, 1.0).max(0.05);
+            p.ditch_run_in_m = time(0.2, 0.8).max(0.2);
+            p.step_run_in_m = time(0.2, 0.8).max(0.2);
+            p.step_length_m = time(0.2, 0.8).max(0.05);
             let clear = p.wheelbase_m + p.rear_wheel_radius_m;
-            p.ditch_run_out_m = clear + time(0.2, 0.6);
-            p.step_run_out_m = clear + time(0.2, 0.6);
+            p.ditch_run_out_m = clear + time(0.1, 0.3);
+            p.step_run_out_m = clear + time(0.1, 0.3);
             match i % 4 {
                 1 => p.drive_time_constant_s = 0.0,
                 2 => {
@@ -608,8 +606,9 @@ fn near_class_boundary(o: &RideOutcome<f32>) -> bool {
     })
 }
 
-/// Scenarios of the agreement test. On lavapipe with two cores (see the
-/// timings it prints) 2000 keep it near 20 s.
+/// Scenarios of the agreement test: 2000 (about 10^7 steps) took 25–40 s
+/// on lavapipe with two cores shared with other builds (see the timings it
+/// prints), the CPU f32 reference about 3 s.
 const AGREEMENT_SCENARIOS: u64 = 2000;
 
 #[test]
@@ -750,6 +749,25 @@ fn device_results_do_not_depend_on_the_slicing_or_the_batch() {
         );
         assert_eq!(a, b, "scenario {k}");
     }
+    // One dispatch for the whole run: lavapipe ends the loops of an
+    // invocation after 65 535 iterations, and the kernel must say so, not
+    // return a short run; a driver without such a limit gives the same
+    // outcomes again.
+    let whole = kernel
+        .clone()
+        .with_steps_per_dispatch(u32::MAX)
+        .simulate(&p, &t);
+    if kernel.gpu().info.name.contains("llvmpipe") {
+        let e = whole
+            .expect_err("lavapipe cuts a whole run short")
+            .to_string();
+        assert!(e.contains("did not complete their steps"), "{e}");
+        eprintln!("{e}");
+    } else if let Ok(whole) = whole {
+        for (a, b) in reference.iter().zip(&whole) {
+            assert_eq!(a.values(), b.values());
+        }
+    }
 }
 
 /// A bumpy road: a sine of 8 mm over a 0.4 m wavelength with a 25 mm
@@ -793,60 +811,42 @@ fn the_device_reads_file_profiles() {
         .collect();
     let level = [(0.0, 0.0), (line.end_x(), 0.0)];
     let one_sided = RideTables::from_tracks(&pts, &level).unwrap();
-    let mut base = typical_scenarios(32);
-    for (i, p) in base.iter_mut().enumerate() {
-        p.profile = PROFILE_COMBINED as f64;
-        p.obstacle_side = SIDE_LEFT as f64;
-        p.accelerometer = (i % 2) as f64;
-    }
-    let as_file: Vec<RideParams<f64>> = base
-        .iter()
-        .map(|b| {
-            let mut p = *b;
-            p.profile = PROFILE_FILE as f64;
-            p
-        })
-        .collect();
-    // The table is the default road's: give every scenario its own built-in
-    // road the same, so that file and built-in runs are the same scenario.
-    let base: Vec<RideParams<f64>> = base
-        .iter()
-        .map(|b| {
-            let mut p = *b;
-            for name in [
-                "ditch_run_in_m",
-                "ditch_width_m",
-                "ditch_depth_m",
-                "step_run_in_m",
-                "step_height_m",
-                "step_length_m",
-                "step_back_height_m",
-                "step_run_out_m",
-            ] {
+    // Typical scenarios on that road (the table is the default road's, so
+    // every scenario gets the default's road lengths), 6 s of it at 0.6 m/s
+    // or more: past the ditch.
+    let road = [
+        "ditch_run_in_m",
+        "ditch_width_m",
+        "ditch_depth_m",
+        "ditch_run_out_m",
+        "step_run_in_m",
+        "step_height_m",
+        "step_length_m",
+        "step_back_height_m",
+        "step_run_out_m",
+    ];
+    let base: Vec<RideParams<f64>> = typical_scenarios(32)
+        .into_iter()
+        .enumerate()
+        .map(|(i, mut p)| {
+            for name in road {
                 p.set(name, builtin.get(name).unwrap());
             }
+            p.profile = PROFILE_COMBINED as f64;
+            p.obstacle_side = SIDE_LEFT as f64;
+            p.accelerometer = (i % 2) as f64;
+            p.duration_s = 6.0;
+            p.speed_mps = p.speed_mps.max(0.6);
             p
         })
         .collect();
-    let as_file: Vec<RideParams<f64>> = as_file
+    let as_file: Vec<RideParams<f64>> = base
         .iter()
-        .zip(&base)
-        .map(|(f, b)| RideParams {
-            profile: f.profile,
+        .map(|b| RideParams {
+            profile: PROFILE_FILE as f64,
             ..*b
         })
         .collect();
-    // Shorter runs: the first 6 s cover the ditch at every typical speed.
-    let shorten = |v: &[RideParams<f64>]| -> Vec<RideParams<f64>> {
-        v.iter()
-            .map(|p| RideParams {
-                duration_s: 6.0,
-                speed_mps: p.speed_mps.max(0.6),
-                ..*p
-            })
-            .collect()
-    };
-    let (base, as_file) = (shorten(&base), shorten(&as_file));
     let gpu_builtin = gpu_f32(kernel, &base, &RideTables::default());
     let gpu_file = gpu_f32(kernel, &as_file, &one_sided);
     let cpu_file = cpu_f32(&as_file, &one_sided);

@@ -1,5 +1,7 @@
 //! The WGSL engine: the crash model on the GPU through wgpu (headless), one
-//! invocation per scenario, held to the CPU engine's f32 results.
+//! invocation per scenario, held to the CPU engine's f32 results. The ride
+//! model's twin ([`RideKernel`], `shaders/ride*.wgsl`) follows the same
+//! rules; its notes are in docs/ride.md §8.10.
 //!
 //! The kernels live in `shaders/`, one file per Rust module they mirror
 //! ([`shaders`]): each WGSL function has a same-named Rust twin in
@@ -70,8 +72,8 @@ pub use kernel::{
 };
 // The ride model's twin (shaders/ride*.wgsl; docs/ride.md §8.10).
 pub use ride_kernel::{
-    GpuLimits, GpuPolyline, GpuRideSetup, GpuWheel, RIDE_TRACKER_WORDS, RideGlobals, RideKernel,
-    RideProgress, TRACK_LEFT, TRACK_RIGHT, ride_steps_per_dispatch,
+    CANARY_LOOPS, GpuLimits, GpuPolyline, GpuRideSetup, GpuWheel, RIDE_TRACKER_WORDS, RideGlobals,
+    RideKernel, RideProgress, TRACK_LEFT, TRACK_RIGHT, ride_steps_per_dispatch,
 };
 
 /// Invocations per workgroup of every kernel (`@workgroup_size(64)`).

@@ -7,6 +7,8 @@
 
 use std::cmp::Reverse;
 use std::mem::size_of;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
@@ -21,6 +23,9 @@ use crate::ride::outcome::STATUS_OK;
 use crate::ride::profile::{MAX_VERTICES, Polyline};
 use crate::ride::setup::{N_CHANNELS, N_DOF, N_WHEELS, PointJ, RideSetup, Wheel};
 use crate::ride::{Limits, RideOutcome, RideParams, RideTables, Track, scenario_setup};
+
+/// The error stage of the ride kernel's batches.
+const STAGE: &str = "ride simulate";
 
 /// Track codes of [`GpuWheel::track`] (WGSL `TRACK_LEFT`, `TRACK_RIGHT`).
 pub const TRACK_LEFT: u32 = 0;
@@ -160,6 +165,32 @@ impl GpuRideSetup {
         }
     }
 
+    /// The order scenarios run in within a batch: longest runs first, in
+    /// buckets of 2048 steps, and within a bucket those on the same road
+    /// shapes, tyre models (one envelope or two tandem cams) and filter
+    /// rate together, so that neighbouring lanes take the same branches and
+    /// finish together.
+    fn lane_key(&self) -> (Reverse<u32>, [u32; 5], Reverse<u32>) {
+        let steps = self.run_steps();
+        let tandem = self
+            .wheels
+            .iter()
+            .enumerate()
+            .map(|(w, wh)| ((wh.half_contact > 0.0) as u32) << w)
+            .sum();
+        (
+            Reverse(steps / 2048),
+            [
+                self.from_file,
+                self.left.len,
+                self.right.len,
+                tandem,
+                self.decimation,
+            ],
+            Reverse(steps),
+        )
+    }
+
     /// Steps the device will integrate: none for an invalid set-up.
     pub fn run_steps(&self) -> u32 {
         if self.invalid == STATUS_OK {
@@ -207,10 +238,17 @@ pub struct RideGlobals {
     /// Points of the left and right road tables (0 when unused).
     pub n_left: u32,
     pub n_right: u32,
-    pub pad0: u32,
+    /// Iterations of the canary loop each invocation runs last
+    /// ([`CANARY_LOOPS`]): fewer mean a driver cut its loops short.
+    pub canary: u32,
     pub pad1: u32,
     pub pad2: u32,
 }
+
+/// [`RideGlobals::canary`]: two, so that a driver that checks its loop
+/// limit at the top of a loop and one that checks it at the bottom both
+/// come short.
+pub const CANARY_LOOPS: u32 = 2;
 
 /// Words of the WGSL ride `Tracker` (opaque to the host).
 pub const RIDE_TRACKER_WORDS: usize = 6;
@@ -229,11 +267,16 @@ pub struct RideProgress {
     pub pad0: u32,
 }
 
-/// Loop iterations of one ride step outside the road envelope, counted
-/// from the WGSL (forces 367, step 275, weighting 36, tracker 4, a health
-/// check's 20 as if every step had one, the step loop's own) and rounded
-/// up.
-const STEP_LOOPS: u64 = 720;
+/// Loop iterations of one ride step outside the road envelope, every loop
+/// counted as written in the WGSL (forces 367, step 275, weighting 36,
+/// tracker 4, a health check's 20 as if every step had one, the step loop's
+/// own), rounded up.
+const STEP_LOOPS_ROLLED: u64 = 720;
+
+/// The same where the compiler unrolls the loops of fixed trip count (all
+/// but the wheel loop, the envelope's and the step loop), as lavapipe does:
+/// the wheel loop's 4, the step loop's 1, and a margin.
+const STEP_LOOPS_UNROLLED: u64 = 8;
 
 /// Envelope evaluations per step: four wheels, two tandem cams each.
 const ENVELOPES_PER_STEP: u64 = 8;
@@ -258,12 +301,18 @@ fn max_in_window(xs: &[f32], width: f64) -> usize {
 }
 
 /// Integration steps per dispatch for these set-ups and tables: the loop
-/// budget over a generous count of one step's loop iterations. An envelope
-/// evaluation bisects the polyline and then visits the vertices within a
-/// wheel radius of the centre, one before them and the one that ends the
-/// scan: at most 16 for a built-in road, for a `file` table as many as its
-/// densest stretch of one wheel diameter holds.
-pub fn ride_steps_per_dispatch(setups: &[GpuRideSetup], tables: &RideTables<f32>) -> u32 {
+/// budget over a generous count of one step's loop iterations, every loop
+/// counted (`unrolled = false`: safe on any driver) or only those whose trip
+/// count depends on data (`unrolled = true`: what a driver that unrolls the
+/// others runs). An envelope evaluation bisects the polyline and then visits
+/// the vertices within a wheel radius of the centre, one before them and
+/// the one that ends the scan: at most 16 for a built-in road, for a `file`
+/// table as many as its densest stretch of one wheel diameter holds.
+pub fn ride_steps_per_dispatch(
+    setups: &[GpuRideSetup],
+    tables: &RideTables<f32>,
+    unrolled: bool,
+) -> u32 {
     let builtin = bisection(MAX_VERTICES) + MAX_VERTICES as u64;
     let mut per_envelope = builtin;
     if setups.iter().any(|s| s.from_file != 0) {
@@ -279,8 +328,13 @@ pub fn ride_steps_per_dispatch(setups: &[GpuRideSetup], tables: &RideTables<f32>
             per_envelope = per_envelope.max(bisection(xs.len()) + window);
         }
     }
-    let per_step = STEP_LOOPS + ENVELOPES_PER_STEP * per_envelope;
-    (LOOP_BUDGET / per_step).clamp(1, 1000) as u32
+    let fixed = if unrolled {
+        STEP_LOOPS_UNROLLED
+    } else {
+        STEP_LOOPS_ROLLED
+    };
+    let per_step = fixed + ENVELOPES_PER_STEP * per_envelope;
+    (LOOP_BUDGET / per_step).clamp(1, 4000) as u32
 }
 
 /// The road tables as the kernel reads them: left x, left z, right x,
@@ -307,6 +361,9 @@ pub struct RideKernel {
     simulate: wgpu::ComputePipeline,
     batch: usize,
     steps_per_dispatch: Option<u32>,
+    /// Set once a dispatch sliced for unrolled loops faulted: this driver
+    /// runs them as written, and later batches slice for that at once.
+    rolled: Arc<AtomicBool>,
 }
 
 impl RideKernel {
@@ -361,6 +418,7 @@ impl RideKernel {
             simulate,
             batch: by_binding.min(by_dispatch).min(MAX_BATCH),
             steps_per_dispatch: None,
+            rolled: Arc::new(AtomicBool::new(false)),
         })
     }
 
@@ -382,8 +440,11 @@ impl RideKernel {
         self
     }
 
-    /// Fixes the integration steps per dispatch (default:
-    /// [`ride_steps_per_dispatch`] of each batch).
+    /// Fixes the integration steps per dispatch. By default each batch is
+    /// sliced for a driver that unrolls the loops of fixed trip count
+    /// ([`ride_steps_per_dispatch`] with `unrolled`), and sliced again as
+    /// for one that does not if a dispatch faults (the kernel detects any
+    /// loop cut short); a fixed value is used as it is, faults are errors.
     pub fn with_steps_per_dispatch(mut self, n: u32) -> Self {
         self.steps_per_dispatch = Some(n.max(1));
         self
@@ -409,7 +470,7 @@ impl RideKernel {
                 })
                 .collect();
             let mut order: Vec<usize> = (0..batch.len()).collect();
-            order.sort_by_key(|&k| Reverse(prepared[k].0.run_steps()));
+            order.sort_by_key(|&k| prepared[k].0.lane_key());
             let setups: Vec<GpuRideSetup> = order.iter().map(|&k| prepared[k].0).collect();
             let lims: Vec<GpuLimits> = order.iter().map(|&k| prepared[k].1).collect();
             let sorted = self.run(&setups, &lims, tables)?;
@@ -422,8 +483,7 @@ impl RideKernel {
         Ok(out)
     }
 
-    /// One batch: as many dispatches as the longest run needs, in one
-    /// submission; then the outcomes and the fault count come back.
+    /// One batch, sliced as [`Self::with_steps_per_dispatch`] says.
     fn run(
         &self,
         setups: &[GpuRideSetup],
@@ -433,13 +493,52 @@ impl RideKernel {
         if setups.is_empty() {
             return Ok(Vec::new());
         }
+        let (slice, retry) = match self.steps_per_dispatch {
+            Some(n) => (n, None),
+            None if self.rolled.load(Ordering::Relaxed) => {
+                (ride_steps_per_dispatch(setups, tables, false), None)
+            }
+            None => (
+                ride_steps_per_dispatch(setups, tables, true),
+                Some(ride_steps_per_dispatch(setups, tables, false)),
+            ),
+        };
+        let n = setups.len();
+        let faulted = |faults: u32| GpuError::Device {
+            adapter: self.gpu.info.name.clone(),
+            stage: STAGE,
+            message: format!(
+                "{faults} of {n} ride scenarios did not complete their steps within a dispatch \
+                 (a driver limit on loop iterations?); try fewer steps per dispatch"
+            ),
+        };
+        match self.run_sliced(setups, lims, tables, slice)? {
+            Ok(out) => Ok(out),
+            Err(faults) => match retry {
+                Some(rolled) if rolled < slice => {
+                    self.rolled.store(true, Ordering::Relaxed);
+                    self.run_sliced(setups, lims, tables, rolled)?
+                        .map_err(faulted)
+                }
+                _ => Err(faulted(faults)),
+            },
+        }
+    }
+
+    /// One batch in dispatches of `slice` steps, as many as the longest run
+    /// needs, in one submission; then the outcomes come back, or the count
+    /// of scenarios that faulted.
+    fn run_sliced(
+        &self,
+        setups: &[GpuRideSetup],
+        lims: &[GpuLimits],
+        tables: &RideTables<f32>,
+        slice: u32,
+    ) -> Result<Result<Vec<RideOutcome<f32>>, u32>, GpuError> {
         let gpu = &self.gpu;
-        let stage = "ride simulate";
+        let stage = STAGE;
         gpu.check(stage)?;
         let total = setups.iter().map(|s| s.run_steps()).max().unwrap_or(0);
-        let slice = self
-            .steps_per_dispatch
-            .unwrap_or_else(|| ride_steps_per_dispatch(setups, tables));
         let n = setups.len();
         let outcome_bytes = (n * size_of::<RideOutcome<f32>>()) as u64;
         let progress_bytes = (n * size_of::<RideProgress>()) as u64;
@@ -483,6 +582,7 @@ impl RideKernel {
                     step_end: end,
                     n_left: tables.left_x_m.len() as u32,
                     n_right: tables.right_x_m.len() as u32,
+                    canary: CANARY_LOOPS,
                     ..Default::default()
                 };
                 let globals = upload(
@@ -539,11 +639,7 @@ impl RideKernel {
             message,
         };
         if faults[0] > 0 {
-            return Err(fault(format!(
-                "{} of {n} ride scenarios did not complete their steps within a dispatch \
-                 (a driver limit on loop iterations?); try fewer steps per dispatch",
-                faults[0]
-            )));
+            return Ok(Err(faults[0]));
         }
         let out: Vec<RideOutcome<f32>> = gpu.read(&out_staging)?;
         if let Some(k) = out.iter().position(|o| o.status < 0.0) {
@@ -551,6 +647,6 @@ impl RideKernel {
                 "ride scenario {k} of the batch did not finish"
             )));
         }
-        Ok(out)
+        Ok(Ok(out))
     }
 }

@@ -15,7 +15,10 @@
 //!
 //! `simulate::<T>` is the scenario function the engines will call: the same
 //! code path for every scenario, a fixed-size state, no allocation in the
-//! step — written to be ported to WGSL like the crash model.
+//! step. Its WGSL twin is `shaders/ride*.wgsl` ([`crate::gpu::RideKernel`],
+//! docs/ride.md §8.10): the set-up and limits of [`scenario_setup`] stay on
+//! the host, the step, the weighting, the `Tracker` and `finish` run on
+//! the device.
 
 pub mod dynamics;
 pub mod filter;
