@@ -731,7 +731,14 @@ fn device_results_do_not_depend_on_the_slicing_or_the_batch() {
     let Some((_, kernel)) = device() else {
         return;
     };
-    let params = typical_scenarios(96);
+    // Two seconds of each: the slices cross steps where wheels hit edges.
+    let params: Vec<RideParams<f64>> = typical_scenarios(96)
+        .into_iter()
+        .map(|p| RideParams {
+            duration_s: 2.0,
+            ..p
+        })
+        .collect();
     let tables = RideTables::default();
     let p: Vec<RideParams<f32>> = params.iter().map(|p| p.cast()).collect();
     let t = tables.cast::<f32>();
