@@ -10,6 +10,7 @@ pub mod comfort;
 pub mod dist;
 pub mod engine;
 pub mod error;
+pub mod flops;
 pub mod gpu;
 pub mod injury;
 pub mod model;
