@@ -237,6 +237,17 @@ pub struct BenchArgs {
     /// time it where it starts (any adapter), else say why not.
     #[arg(long, value_enum, default_value_t = Backend::Cpu)]
     pub backend: Backend,
+    /// The machine's f32 peak, GFLOP/s, for the fraction of peak (default:
+    /// cores × SIMD lanes × 2 FMA units × 2 × the clock in /proc/cpuinfo).
+    #[arg(long, value_name = "GFLOPS", value_parser = positive_f64)]
+    pub peak_gflops: Option<f64>,
+}
+
+fn positive_f64(s: &str) -> std::result::Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("expected a positive number, got \"{s}\"")),
+    }
 }
 
 fn threads_parser() -> clap::builder::RangedU64ValueParser<usize> {
@@ -830,6 +841,9 @@ fn param_json(s: &ParamSpec) -> Value {
 // ---------------------------------------------------------------------------
 // bench
 
+/// Bench scenarios whose operations are counted (`chairsim::flops`).
+const FLOP_SCENARIOS: u64 = 64;
+
 /// The built-in reference study.
 const REFERENCE_STUDY: &str = include_str!("../studies/rail-reference.toml");
 
@@ -1018,6 +1032,26 @@ fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
         configs.push(c);
     }
     let speedup = median(&configs[1].scenarios_per_s) / median(&configs[0].scenarios_per_s);
+    // Counted operations per step over the first bench scenarios (the same
+    // point set), and the f32 peak they are compared with.
+    let flops = chairsim::flops::study_step_flops(&study, n, FLOP_SCENARIOS)?;
+    let flops_per_step = flops.step.flops(1.0);
+    let peak = match args.peak_gflops {
+        Some(g) => Some(chairsim::flops::Peak::given(g, cores)),
+        None => chairsim::flops::Peak::of_machine(cores),
+    };
+    // GFLOP/s per timed run, and the fraction of the CPU's peak (not for the
+    // GPU engine: the peak is the CPU's).
+    let gflops = |c: &Config| -> Vec<f64> {
+        c.steps_per_s
+            .iter()
+            .map(|s| s * flops_per_step / 1e9)
+            .collect()
+    };
+    let of_peak = |c: &Config| -> Option<f64> {
+        let p = peak.as_ref().filter(|_| c.backend == "cpu")?;
+        Some(median(&gflops(c)) / p.gflops)
+    };
     let mut out = std::io::stdout().lock();
     if args.json {
         let runs: Vec<Value> = configs
@@ -1033,6 +1067,9 @@ fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
                     "wall_s": c.wall_s,
                     "scenarios_per_s": spread(&c.scenarios_per_s),
                     "scenario_steps_per_s": spread(&c.steps_per_s),
+                    // Counted model flops per step × steps/s (see "flops").
+                    "gflops": spread(&gflops(c)),
+                    "fraction_of_f32_peak": of_peak(c),
                     // GPU only (null on the CPU engine).
                     "adapter_type": g.map(|g| &g.info.device_type),
                     "software_adapter": g.map(|g| g.info.software),
@@ -1055,6 +1092,18 @@ fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
             "machine": { "cores": cores, "cpu": cpu },
             "runs": runs,
             "speedup_all_vs_single": speedup,
+            "flops": {
+                "note": "counted scalar operations of the model's source (chairsim::flops::Counted), not hardware counters",
+                "scenarios_counted": flops.scenarios,
+                "per_step": flops.step,
+                "integrator_per_step": flops.integrator,
+                "setup_per_scenario": flops.setup,
+                "basic_per_step": flops.step.basic(),
+                "special_per_step": flops.step.special(),
+                "special_cost": 1.0,
+                "flops_per_step": flops_per_step,
+            },
+            "peak": peak,
             "gpu_skipped": gpu_skipped,
             "warnings": warnings,
         });
@@ -1120,6 +1169,50 @@ fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
             )?;
         }
         writeln!(out, "all threads / single thread: {speedup:.2}×")?;
+        let f = &flops.step;
+        writeln!(
+            out,
+            "flops: counted scalar operations of the model's source, not hardware counters; mean over the first {} scenarios",
+            flops.scenarios
+        )?;
+        writeln!(
+            out,
+            "  per step: {:.0} basic (add/sub {:.0}, mul {:.0}, fma {:.0} ×2, div {:.0}) + {:.0} sqrt + {:.0} transcendental at 1 op each (a lower bound) = {:.0}; {:.0} compare/min/max/abs, not flops",
+            f.basic(),
+            f.add,
+            f.mul,
+            f.fma,
+            f.div,
+            f.sqrt,
+            f.transcendental,
+            flops_per_step,
+            f.compare
+        )?;
+        writeln!(
+            out,
+            "  set-up per scenario (not in the rates): {:.0} flops",
+            flops.setup.flops(1.0)
+        )?;
+        match &peak {
+            Some(p) => writeln!(out, "f32 peak: {}", p.describe())?,
+            None => writeln!(
+                out,
+                "f32 peak: unknown (no clock in /proc/cpuinfo); give --peak-gflops"
+            )?,
+        }
+        for c in &configs {
+            writeln!(
+                out,
+                "{:<14} {:>8.2} GFLOP/s  {}",
+                c.label,
+                median(&gflops(c)),
+                match (of_peak(c), &c.gpu) {
+                    (Some(x), _) => format!("{:.2} % of f32 peak", 100.0 * x),
+                    (None, Some(_)) => "(the peak is the CPU's)".to_string(),
+                    (None, None) => "of an unknown peak".to_string(),
+                }
+            )?;
+        }
         if let Some(g) = configs.get(2) {
             writeln!(
                 out,

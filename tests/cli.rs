@@ -734,6 +734,19 @@ fn bench_reports_json() {
     assert!(runs[1]["scenarios_per_s"]["median"].as_f64().unwrap() > 0.0);
     assert!(v["machine"]["cores"].as_u64().unwrap() >= 1);
     assert!(v["speedup_all_vs_single"].is_number());
+    // Counted model flops per step, and GFLOP/s against the f32 peak.
+    let per_step = v["flops"]["flops_per_step"].as_f64().unwrap();
+    assert!((1e3..1e5).contains(&per_step), "{per_step}");
+    assert_eq!(v["flops"]["scenarios_counted"], 2);
+    let gflops = runs[0]["gflops"]["median"].as_f64().unwrap();
+    assert!(gflops > 0.0);
+    if let Some(peak) = v["peak"]["gflops"].as_f64() {
+        let frac = runs[0]["fraction_of_f32_peak"].as_f64().unwrap();
+        assert!(
+            (frac - gflops / peak).abs() < 1e-9 * frac.max(1.0),
+            "{frac}"
+        );
+    }
 }
 
 /// MODEL.md §4's examples of the unbounded distributions, on the tiny study.
