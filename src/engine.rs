@@ -35,7 +35,7 @@ use serde_json::{Value, json};
 
 use crate::checkpoint::Partial;
 use crate::error::{Error, Result};
-use crate::gpu::{CrashKernel, Gpu};
+use crate::gpu::{CrashKernel, Gpu, RideKernel};
 use crate::model::{self, OutputKind, OutputSpec, Tables};
 use crate::params::{CrashParams, Kind};
 use crate::real::Real;
@@ -124,8 +124,28 @@ pub(crate) fn is_gpu_failure(e: &Error) -> bool {
 /// The engine a run uses, chosen from [`Backend`] and the precision, and
 /// why when `auto` did not pick the GPU.
 pub struct Engine {
+    /// The crash model's kernel, for crash studies on the GPU.
     pub gpu: Option<CrashKernel>,
+    /// The ride model's kernel, for ride studies on the GPU.
+    pub ride_gpu: Option<RideKernel>,
     pub note: Option<String>,
+}
+
+/// The device kernels a batch may use; all `None`: the CPU engine.
+#[derive(Clone, Copy, Default)]
+pub(crate) struct Kernels<'a> {
+    pub crash: Option<&'a CrashKernel>,
+    pub ride: Option<&'a RideKernel>,
+}
+
+impl Kernels<'_> {
+    /// Scenarios per device batch for `model`, if it runs on the device.
+    fn batch_size(&self, model: Model) -> Option<usize> {
+        match model {
+            Model::Crash => self.crash.map(CrashKernel::batch_size),
+            Model::Ride => self.ride.map(RideKernel::batch_size),
+        }
+    }
 }
 
 impl Engine {
@@ -133,8 +153,22 @@ impl Engine {
     pub fn cpu() -> Self {
         Engine {
             gpu: None,
+            ride_gpu: None,
             note: None,
         }
+    }
+
+    /// The kernels, for the f32 path.
+    pub(crate) fn kernels(&self) -> Kernels<'_> {
+        Kernels {
+            crash: self.gpu.as_ref(),
+            ride: self.ride_gpu.as_ref(),
+        }
+    }
+
+    /// Whether a device runs the scenarios.
+    pub fn is_gpu(&self) -> bool {
+        self.gpu.is_some() || self.ride_gpu.is_some()
     }
 
     /// Picks and, for the GPU, starts the engine (adapter, device, compiled
@@ -152,14 +186,14 @@ impl Engine {
                 let kernel = CrashKernel::new(&gpu)?;
                 Ok(Engine {
                     gpu: Some(kernel),
-                    note: None,
+                    ..Engine::cpu()
                 })
             }
             Backend::Auto if precision != Precision::F32 => Ok(Engine::cpu()),
             Backend::Auto => {
                 let note = |m: String| Engine {
-                    gpu: None,
                     note: Some(m),
+                    ..Engine::cpu()
                 };
                 match Gpu::new() {
                     Ok(g) if g.info.software => Ok(note(format!(
@@ -169,7 +203,7 @@ impl Engine {
                     Ok(g) => match CrashKernel::new(&g) {
                         Ok(kernel) => Ok(Engine {
                             gpu: Some(kernel),
-                            note: None,
+                            ..Engine::cpu()
                         }),
                         Err(e) => Ok(note(format!("GPU not used: {e}"))),
                     },
@@ -179,41 +213,70 @@ impl Engine {
         }
     }
 
-    /// [`Engine::select`] for a study's model: the ride model runs on the
-    /// CPU engine only (its WGSL twin is not wired into the engine), so
-    /// `gpu` is an error for it and `auto` notes why it used the CPU.
+    /// [`Engine::select`] for a study's model: the crash kernel for crash
+    /// studies, the ride kernel ([`RideKernel`]) for ride studies, chosen by
+    /// the same rules.
     pub fn for_study(study: &Study, backend: Backend, precision: Precision) -> Result<Self> {
-        match (study.model, backend) {
-            (Model::Crash, _) => Self::select(backend, precision),
-            (Model::Ride, Backend::Cpu) => Ok(Engine::cpu()),
-            (Model::Ride, Backend::Gpu) => Err(Error::input(
+        if study.model == Model::Crash {
+            return Self::select(backend, precision);
+        }
+        match backend {
+            Backend::Cpu => Ok(Engine::cpu()),
+            Backend::Gpu if precision != Precision::F32 => Err(Error::input(
                 "command line",
                 "--backend",
-                "the ride model runs on the CPU engine only; use --backend cpu or auto",
+                "the GPU engine computes in f32: add --precision f32 (or use --backend cpu)",
             )),
-            (Model::Ride, Backend::Auto) => Ok(Engine {
-                gpu: None,
-                note: Some("the ride model runs on the CPU engine".to_string()),
-            }),
+            Backend::Gpu => {
+                let gpu = Gpu::new()?;
+                Ok(Engine {
+                    ride_gpu: Some(RideKernel::new(&gpu)?),
+                    ..Engine::cpu()
+                })
+            }
+            Backend::Auto if precision != Precision::F32 => Ok(Engine::cpu()),
+            Backend::Auto => {
+                let note = |m: String| Engine {
+                    note: Some(m),
+                    ..Engine::cpu()
+                };
+                match Gpu::new() {
+                    Ok(g) if g.info.software => Ok(note(format!(
+                        "software adapter `{}` not used: the CPU engine is faster",
+                        g.info.name
+                    ))),
+                    Ok(g) => match RideKernel::new(&g) {
+                        Ok(kernel) => Ok(Engine {
+                            ride_gpu: Some(kernel),
+                            ..Engine::cpu()
+                        }),
+                        Err(e) => Ok(note(format!("GPU not used: {e}"))),
+                    },
+                    Err(e) => Ok(note(format!("GPU not used: {e}"))),
+                }
+            }
         }
     }
 
     /// The CPU engine, after the GPU failed with `e` under `--backend auto`.
     pub fn cpu_after(e: &Error) -> Self {
         Engine {
-            gpu: None,
             note: Some(format!("fell back to the CPU: {e}: {}", source_text(e))),
+            ..Engine::cpu()
         }
     }
 
     /// "gpu" or "cpu".
     pub fn backend(&self) -> &'static str {
-        if self.gpu.is_some() { "gpu" } else { "cpu" }
+        if self.is_gpu() { "gpu" } else { "cpu" }
     }
 
     /// The GPU adapter's name.
     pub fn adapter(&self) -> Option<String> {
-        self.gpu.as_ref().map(|k| k.gpu().info.name.clone())
+        let crash = self.gpu.as_ref().map(|k| k.gpu());
+        crash
+            .or(self.ride_gpu.as_ref().map(|k| k.gpu()))
+            .map(|g| g.info.name.clone())
     }
 
     /// Times the GPU kernel's compute passes with timestamp queries
@@ -395,7 +458,7 @@ pub(crate) fn simulate_points<T: Real>(
     study: &Study,
     tables: &RunTables<T>,
     pool: &rayon::ThreadPool,
-    gpu: Option<&CrashKernel>,
+    gpu: Kernels<'_>,
     count: usize,
     point: &(dyn Fn(usize, &mut PointScratch) + Sync),
 ) -> Result<Vec<Row>> {
@@ -404,8 +467,8 @@ pub(crate) fn simulate_points<T: Real>(
         u: vec![0.0; k],
         ab: vec![0.0; 2 * k],
     };
-    let rows = match (study.model, gpu) {
-        (Model::Crash, None) => pool.install(|| {
+    let rows = match (study.model, gpu.crash, gpu.ride) {
+        (Model::Crash, None, _) => pool.install(|| {
             (0..count)
                 .into_par_iter()
                 .map_init(scratch, |s, j| {
@@ -421,7 +484,7 @@ pub(crate) fn simulate_points<T: Real>(
                 })
                 .collect()
         }),
-        (Model::Crash, Some(kernel)) => {
+        (Model::Crash, Some(kernel), _) => {
             let sampled: Vec<(CrashParams<f64>, ClampMask)> = pool.install(|| {
                 (0..count)
                     .into_par_iter()
@@ -444,7 +507,30 @@ pub(crate) fn simulate_points<T: Real>(
                 })
                 .collect()
         }
-        (Model::Ride, _) => pool.install(|| {
+        (Model::Ride, _, Some(kernel)) => {
+            let sampled: Vec<(RideParams<f64>, ClampMask)> = pool.install(|| {
+                (0..count)
+                    .into_par_iter()
+                    .map_init(scratch, |s, j| {
+                        point(j, s);
+                        study.ride_scenario_at(&s.u)
+                    })
+                    .collect()
+            });
+            let p32: Vec<RideParams<f32>> = sampled.iter().map(|(p, _)| p.cast()).collect();
+            let outcomes = kernel.simulate_with_steps(&p32, &study.ride_tables.cast())?;
+            sampled
+                .into_iter()
+                .zip(outcomes)
+                .map(|((params, clamped), (o, steps))| Row {
+                    inputs: varied_inputs(study, fields_of(&params)),
+                    clamped,
+                    steps: u64::from(steps),
+                    outputs: o.values().to_vec(),
+                })
+                .collect()
+        }
+        (Model::Ride, _, None) => pool.install(|| {
             (0..count)
                 .into_par_iter()
                 .map_init(scratch, |s, j| {
@@ -697,14 +783,14 @@ fn execute<T: Real>(
     range: Range<u64>,
     chunk_size: u64,
     pool: &rayon::ThreadPool,
-    gpu: Option<&CrashKernel>,
+    gpu: Kernels<'_>,
     fold: &mut Fold,
     progress: &dyn Fn(u64),
     sink: &mut ChunkSink<'_>,
 ) -> Result<()> {
     let tables = RunTables::<T>::of(study);
-    let span = match gpu {
-        Some(k) => chunk_size * (k.batch_size() as u64 / chunk_size).clamp(1, GPU_CHUNKS),
+    let span = match gpu.batch_size(study.model) {
+        Some(b) => chunk_size * (b as u64 / chunk_size).clamp(1, GPU_CHUNKS),
         None => chunk_size,
     };
     let mut start = range.start;
@@ -756,16 +842,16 @@ pub fn run_in_memory_on(
         std::hint::black_box(rows);
         Ok(())
     };
-    let gpu = engine.gpu.as_ref();
-    if let Some(k) = gpu {
+    if let Some(k) = &engine.gpu {
         // Drops what earlier runs left on the pass clock.
         let _ = k.take_gpu_pass_s();
     }
+    let gpu = engine.kernels();
     let layout = Layout::default();
     let mut fold = Fold::new(study, layout);
     let range = 0..samples;
     match precision {
-        Precision::F64 if gpu.is_some() => {
+        Precision::F64 if engine.is_gpu() => {
             return Err(Error::input(
                 "command line",
                 "--precision",
@@ -778,7 +864,7 @@ pub fn run_in_memory_on(
             range,
             layout.chunk,
             &pool,
-            None,
+            Kernels::default(),
             &mut fold,
             &|_| {},
             &mut sink,
@@ -798,7 +884,7 @@ pub fn run_in_memory_on(
     fold.close();
     let totals = fold.total;
     let wall_s = t0.elapsed().as_secs_f64();
-    let (gpu_pass_s, gpu_pass_note) = match gpu.map(CrashKernel::take_gpu_pass_s) {
+    let (gpu_pass_s, gpu_pass_note) = match engine.gpu.as_ref().map(CrashKernel::take_gpu_pass_s) {
         None => (None, None),
         Some(Ok(s)) => (Some(s), None),
         Some(Err(why)) => (None, Some(why)),
@@ -953,7 +1039,7 @@ fn run_into(
             }
             Ok(())
         };
-        let gpu = engine.gpu.as_ref();
+        let gpu = engine.kernels();
         let rest = next..range.end;
         match opts.precision {
             Precision::F64 => execute::<f64>(
@@ -962,7 +1048,7 @@ fn run_into(
                 rest,
                 layout.chunk,
                 &pool,
-                None,
+                Kernels::default(),
                 &mut fold,
                 progress,
                 &mut sink,
@@ -1340,7 +1426,15 @@ mod tests {
         let pool = thread_pool(Some(1)).unwrap();
         let points = study.point_set_for(N, study.seed).unwrap();
         let point = |j: usize, s: &mut PointScratch| points.point(j as u64, &mut s.u);
-        let rows = simulate_points(&study, &tables, &pool, None, N as usize, &point).unwrap();
+        let rows = simulate_points(
+            &study,
+            &tables,
+            &pool,
+            Kernels::default(),
+            N as usize,
+            &point,
+        )
+        .unwrap();
         let chunk = |c: &[Row]| BlockTotals::of_rows(&study, c);
         let chunks: Vec<BlockTotals> = rows.chunks(TEST_CHUNK as usize).map(chunk).collect();
         let mut total = BlockTotals::empty(&study);

@@ -328,27 +328,80 @@ fn pavement_studies_are_valid() {
     }
 }
 
+/// `--backend gpu` runs a ride study on the ride kernel (Mesa's lavapipe
+/// in CI): the manifest names the adapter and every scenario agrees with
+/// the CPU engine at f32 (the kernel's own agreement test is
+/// tests/ride_gpu.rs). Without an adapter the test skips, except under
+/// `CI=true`.
 #[test]
-fn the_gpu_backend_is_refused_for_ride_studies_until_it_runs_them() {
+fn ride_studies_run_on_the_gpu() {
+    if let Err(e) = chairsim::gpu::Gpu::new() {
+        assert!(
+            std::env::var("CI").ok().as_deref() != Some("true"),
+            "CI=true and no GPU adapter: {e}"
+        );
+        eprintln!("skipping: {e}");
+        return;
+    }
     let dir = sandbox();
     let d = dir.path();
-    std::fs::write(d.join("s.toml"), short_ditch(4, "sobol")).unwrap();
-    let out = cmd(d)
-        .args([
-            "run",
-            "s.toml",
-            "--out",
-            "g",
-            "--backend",
-            "gpu",
-            "--precision",
-            "f32",
-        ])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--backend"));
-    assert!(!d.join("g").exists());
+    std::fs::write(d.join("s.toml"), short_ditch(24, "sobol")).unwrap();
+    for (backend, out) in [("gpu", "g"), ("cpu", "c")] {
+        let o = cmd(d)
+            .args([
+                "run",
+                "s.toml",
+                "--out",
+                out,
+                "--precision",
+                "f32",
+                "--backend",
+                backend,
+            ])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("g/summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["manifest"]["backend"], "gpu");
+    assert!(summary["manifest"]["adapter"].is_string());
+    let c: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("c/summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        summary["manifest"]["scenario_steps"],
+        c["manifest"]["scenario_steps"]
+    );
+    let (g, c) = (
+        std::fs::read_to_string(d.join("g/scenarios.csv")).unwrap(),
+        std::fs::read_to_string(d.join("c/scenarios.csv")).unwrap(),
+    );
+    assert_eq!(g.lines().next(), c.lines().next());
+    assert_eq!(g.lines().count(), 25);
+    let header: Vec<&str> = g.lines().next().unwrap().split(',').collect();
+    let mut worst = 0.0f64;
+    for (a, b) in g.lines().zip(c.lines()).skip(1) {
+        for ((name, x), y) in header.iter().zip(a.split(',')).zip(b.split(',')) {
+            // The weighted accelerations differ by up to ~1e-3 relative and
+            // the annoyance rate a few 1e-3 (docs/ride.md §8.11); floors per
+            // unit as tests/ride_gpu.rs.
+            let floor = match name {
+                n if n.ends_with("_n") => 0.5,
+                n if n.ends_with("_pct") => 0.05,
+                n if n.ends_with("_deg") => 0.01,
+                _ => 1e-3,
+            };
+            match (x.parse::<f64>(), y.parse::<f64>()) {
+                (Ok(u), Ok(v)) => {
+                    let excess = (u - v).abs() / (1e-3 * u.abs().max(v.abs()) + floor);
+                    worst = worst.max(excess);
+                    assert!(excess <= 1.0, "{name}: {x} vs {y}");
+                }
+                _ => assert_eq!(x, y, "{name}"),
+            }
+        }
+    }
+    println!("ride GPU vs CPU f32: worst difference {worst:.3} of the tolerance");
 }
 
 /// `comfort total` on a simulated trace (the weightings applied to the

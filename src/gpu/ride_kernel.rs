@@ -459,6 +459,20 @@ impl RideKernel {
         params: &[RideParams<f32>],
         tables: &RideTables<f32>,
     ) -> Result<Vec<RideOutcome<f32>>, GpuError> {
+        Ok(self
+            .simulate_with_steps(params, tables)?
+            .into_iter()
+            .map(|(o, _)| o)
+            .collect())
+    }
+
+    /// [`Self::simulate`], with each scenario's step count (its set-up's
+    /// `steps`, as the CPU engine counts them).
+    pub fn simulate_with_steps(
+        &self,
+        params: &[RideParams<f32>],
+        tables: &RideTables<f32>,
+    ) -> Result<Vec<(RideOutcome<f32>, u32)>, GpuError> {
         let mut out = Vec::with_capacity(params.len());
         for batch in params.chunks(self.batch) {
             // The host's share, exactly as the CPU engine does it.
@@ -474,9 +488,9 @@ impl RideKernel {
             let setups: Vec<GpuRideSetup> = order.iter().map(|&k| prepared[k].0).collect();
             let lims: Vec<GpuLimits> = order.iter().map(|&k| prepared[k].1).collect();
             let sorted = self.run(&setups, &lims, tables)?;
-            let mut outcomes = vec![RideOutcome::<f32>::default(); batch.len()];
+            let mut outcomes = vec![(RideOutcome::<f32>::default(), 0); batch.len()];
             for (&k, o) in order.iter().zip(sorted) {
-                outcomes[k] = o;
+                outcomes[k] = (o, prepared[k].0.steps);
             }
             out.extend(outcomes);
         }

@@ -79,11 +79,10 @@ use rayon::prelude::*;
 use serde_json::{Value, json};
 
 use crate::engine::{
-    Backend, Engine, PointScratch, Precision, Row, RunTables, Totals, is_gpu_failure,
+    Backend, Engine, Kernels, PointScratch, Precision, Row, RunTables, Totals, is_gpu_failure,
     simulate_points,
 };
 use crate::error::{Error, Result};
-use crate::gpu::CrashKernel;
 use crate::model::{OutputKind, OutputSpec};
 use crate::output::AtomicFile;
 use crate::real::Real;
@@ -1084,8 +1083,8 @@ pub fn run_ranking(
     let created = !out.exists();
     std::fs::create_dir_all(out).map_err(|e| Error::io("cannot create directory", out, e))?;
     let run_on = |engine: &Engine| match opts.precision {
-        Precision::F64 => run_into::<f64>(study, opts, None, engine, progress),
-        Precision::F32 => run_into::<f32>(study, opts, engine.gpu.as_ref(), engine, progress),
+        Precision::F64 => run_into::<f64>(study, opts, Kernels::default(), engine, progress),
+        Precision::F32 => run_into::<f32>(study, opts, engine.kernels(), engine, progress),
     };
     let result = Engine::for_study(study, opts.backend, opts.precision).and_then(|engine| {
         match run_on(&engine) {
@@ -1107,7 +1106,7 @@ pub fn run_ranking(
 fn run_into<T: Real>(
     study: &Study,
     opts: &RunOptions,
-    gpu: Option<&CrashKernel>,
+    gpu: Kernels<'_>,
     engine: &Engine,
     progress: &dyn Fn(u64, u64),
 ) -> Result<RunResult> {
