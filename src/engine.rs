@@ -793,24 +793,54 @@ fn execute<T: Real>(
         Some(b) => chunk_size * (b as u64 / chunk_size).clamp(1, GPU_CHUNKS),
         None => chunk_size,
     };
-    let mut start = range.start;
-    while start < range.end {
-        let end = start.saturating_add(span).min(range.end);
+    let batch = |start: u64, end: u64| -> Result<Vec<Row>> {
         let point = |j: usize, s: &mut PointScratch| {
             if !s.u.is_empty() {
                 points.point(start + j as u64, &mut s.u);
             }
         };
-        let rows = simulate_points(study, &tables, pool, gpu, (end - start) as usize, &point)?;
+        simulate_points(study, &tables, pool, gpu, (end - start) as usize, &point)
+    };
+    let mut absorb = |start: u64, rows: &[Row]| -> Result<()> {
         for (c, rows) in rows.chunks(chunk_size as usize).enumerate() {
             let first = start + c as u64 * chunk_size;
             let closed = fold.absorb(&BlockTotals::of_rows(study, rows));
             sink(first, rows, closed.as_ref(), fold)?;
             progress(fold.done());
         }
-        start = end;
+        Ok(())
+    };
+    if gpu.batch_size(study.model).is_none() {
+        let mut start = range.start;
+        while start < range.end {
+            let end = start.saturating_add(span).min(range.end);
+            absorb(start, &batch(start, end)?)?;
+            start = end;
+        }
+        return Ok(());
     }
-    Ok(())
+    // On the device, two batches are in flight: while one is sampled,
+    // integrated and read back (on a scoped thread), the rows of the one
+    // before are summarised and written here. The rows and their order are
+    // those of the sequential loop.
+    std::thread::scope(|scope| {
+        let launch = |start: u64| {
+            let end = start.saturating_add(span).min(range.end);
+            (start, scope.spawn(move || batch(start, end)))
+        };
+        let mut in_flight = (range.start < range.end).then(|| launch(range.start));
+        while let Some((start, handle)) = in_flight.take() {
+            let rows = handle
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic))?;
+            let end = start + rows.len() as u64;
+            if end < range.end {
+                in_flight = Some(launch(end));
+            }
+            absorb(start, &rows)?;
+        }
+        Ok(())
+    })
 }
 
 /// Runs the study in memory (nothing written) on the CPU: for benchmarks.

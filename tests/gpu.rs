@@ -1079,3 +1079,40 @@ obstacle_distance_m = { dist = "uniform", min = 0.2, max = 0.4 }
     println!("ranking on the GPU vs CPU f32: largest index difference {worst:.2e}");
     assert!(worst < 0.02, "{g_csv}\n{c_csv}");
 }
+
+/// With two batches in flight (one on the device while the rows of the one
+/// before are written), a run of several batches writes exactly the rows
+/// of a run in one batch: same scenarios, same order, same values.
+#[test]
+fn pipelined_device_batches_write_the_rows_of_one_batch() {
+    use chairsim::engine::{Backend, Engine, Precision, RunOptions, run_study_on};
+    use chairsim::shard::Layout;
+    let Some(_) = device() else {
+        return;
+    };
+    let study = Study::from_file(Path::new("studies/rail-reference.toml")).unwrap();
+    let engine = Engine::select(Backend::Gpu, Precision::F32).unwrap();
+    let run = |chunk: u64| {
+        let dir = tempfile::tempdir().unwrap();
+        let opts = RunOptions {
+            out_dir: dir.path().to_path_buf(),
+            samples: Some(150),
+            precision: Precision::F32,
+            backend: Backend::Gpu,
+            // Chunks of 8: device batches of 16 chunks = 128 scenarios, so
+            // 150 scenarios take two batches; 4096: one.
+            layout: Layout {
+                chunk,
+                block_chunks: 1,
+            },
+            ..Default::default()
+        };
+        let r = run_study_on(&study, &opts, &engine, &|_| {}).unwrap();
+        assert_eq!(r.backend, "gpu");
+        (std::fs::read(&r.scenarios_csv).unwrap(), dir)
+    };
+    let (pipelined, _a) = run(8);
+    let (single, _b) = run(4096);
+    assert_eq!(pipelined.len(), single.len());
+    assert!(pipelined == single, "the rows differ");
+}

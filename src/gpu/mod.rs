@@ -23,7 +23,9 @@
 //! uploaded as `CrashParams<f32>`, integrated on the device, and only the
 //! per-scenario `CrashOutcome<f32>` comes back. Batches are split so that no
 //! storage binding exceeds the device's limit (at most 128 MiB) and no
-//! dispatch exceeds its workgroup limit (65 535 per dimension).
+//! dispatch exceeds its workgroup limit (65 535 per dimension). The engine
+//! keeps two batches in flight: while one is sampled, integrated and read
+//! back, the rows of the one before are summarised and written.
 //!
 //! Dispatch slicing: a batch is integrated in slices of a few hundred steps,
 //! one dispatch each (all in one submission), with every scenario's run
