@@ -1,0 +1,50 @@
+//! A fixed, deterministic CPU workload for profiling the crash step: the
+//! first N scenarios of the reference study, simulated one after another on
+//! this thread, with a checksum of every outcome (equal checksums before and
+//! after a change that claims to be exact).
+//!
+//! Usage (from the repository root):
+//!
+//! ```text
+//! cargo build --release --example profile_crash
+//! valgrind --tool=callgrind target/release/examples/profile_crash 16
+//! callgrind_annotate --inclusive=yes callgrind.out.<pid>
+//! ```
+//!
+//! Arguments: `[N] [f32|f64]` (defaults 8, f64). 16 scenarios are 112 000
+//! steps (3 000 settling and 4 000 tracked each).
+
+use chairsim::engine::scenario_steps;
+use chairsim::model::{Tables, simulate};
+use chairsim::real::Real;
+use chairsim::study::Study;
+use std::hint::black_box;
+use std::path::Path;
+
+fn run<T: Real>(study: &Study, n: u64) -> (u64, f64) {
+    let tables: Tables<T> = study.tables.cast();
+    let mut scratch = vec![0.0; study.dims()];
+    let mut steps = 0;
+    let mut check = 0.0;
+    for i in 0..n {
+        let p = study.scenario(i, &mut scratch);
+        steps += scenario_steps(&p);
+        let out = simulate(black_box(&p.cast::<T>()), &tables);
+        check += out.values().iter().map(|v| v.f64()).sum::<f64>();
+    }
+    (steps, check)
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let n: u64 = args.get(1).map_or(8, |s| s.parse().expect("N"));
+    let f32 = args.get(2).is_some_and(|s| s == "f32");
+    let study =
+        Study::from_file(Path::new("studies/rail-reference.toml")).expect("reference study");
+    let (steps, check) = if f32 {
+        run::<f32>(&study, n)
+    } else {
+        run::<f64>(&study, n)
+    };
+    println!("scenarios {n} steps {steps} checksum {check:.17e}");
+}
