@@ -392,13 +392,13 @@ fn joint_torque(theta: f32, omega: f32, k: f32, c: f32, flex: f32, ext: f32, ks:
     return tau;
 }
 
-// Solves the symmetric positive definite m x = b by Cholesky; returns x.
-// Always 6×6: the rigid occupant's 3×3 system is padded with an identity
-// block and a zero right-hand side, which leaves its three solutions
+// cholesky_factor: the Cholesky factor L of the symmetric positive definite
+// m (m = L Lᵀ) in the lower triangle; the upper triangle is m's. Always
+// 6×6: the rigid occupant's 3×3 system is padded with an identity block
+// (and its right-hand side with zeros), which leaves its three solutions
 // bit-identical to the Rust twin's 3×3 solve.
-fn cholesky_solve(m_in: array<array<f32, 6>, 6>, b_in: array<f32, 6>) -> array<f32, 6> {
+fn cholesky_factor(m_in: array<array<f32, 6>, 6>) -> array<array<f32, 6>, 6> {
     var m = m_in;
-    var b = b_in;
     for (var j = 0u; j < 6u; j++) {
         var d = m[j][j];
         for (var k = 0u; k < j; k++) {
@@ -415,6 +415,12 @@ fn cholesky_solve(m_in: array<array<f32, 6>, 6>, b_in: array<f32, 6>) -> array<f
             m[i][j] = sum * inv;
         }
     }
+    return m;
+}
+
+// cholesky_solve: x with L Lᵀ x = b for the factor L of cholesky_factor.
+fn cholesky_solve(m: array<array<f32, 6>, 6>, b_in: array<f32, 6>) -> array<f32, 6> {
+    var b = b_in;
     for (var i = 0u; i < 6u; i++) {
         var sum = b[i];
         for (var k = 0u; k < i; k++) {
@@ -433,12 +439,21 @@ fn cholesky_solve(m_in: array<array<f32, 6>, 6>, b_in: array<f32, 6>) -> array<f
     return b;
 }
 
-// The occupant mass matrix at (q, v); adds the velocity-product and body
-// load forces (load per unit mass `b`) into `q_force`.
-fn occupant_inertia(fr: OccFrame, b: vec2<f32>, q_force: ptr<function, array<f32, 6>>) -> array<array<f32, 6>, 6> {
+// segment_cgs: the CG of each segment as an occupant point.
+fn segment_cgs(fr: OccFrame) -> array<OccPoint, 4> {
+    return array<OccPoint, 4>(
+        point(fr, PELVIS, s.cg[PELVIS]),
+        point(fr, TORSO, s.cg[TORSO]),
+        point(fr, HEAD, s.cg[HEAD]),
+        point(fr, SHANK, s.cg[SHANK]),
+    );
+}
+
+// The occupant mass matrix at q from the segment CG Jacobians `cgs`.
+fn occupant_inertia(cgs: array<OccPoint, 4>) -> array<array<f32, 6>, 6> {
     var m: array<array<f32, 6>, 6>;
     for (var seg = 0u; seg < 4u; seg++) {
-        let pt = point(fr, seg, s.cg[seg]);
+        let pt = cgs[seg];
         let ms = s.seg_mass[seg];
         let ca = array<u32, 2>(pt.a1, pt.a2);
         let cw = array<vec2<f32>, 2>(pt.w1, pt.w2);
@@ -455,6 +470,21 @@ fn occupant_inertia(fr: OccFrame, b: vec2<f32>, q_force: ptr<function, array<f32
             }
         }
         m[seg + 2u][seg + 2u] = m[seg + 2u][seg + 2u] + s.seg_inertia[seg];
+    }
+    for (var i = 0u; i < 6u; i++) {
+        for (var j = 0u; j < i; j++) {
+            m[i][j] = m[j][i];
+        }
+    }
+    return m;
+}
+
+// occupant_loads: adds the velocity-product and body-load forces (load per
+// unit mass `b`) into `q_force`.
+fn occupant_loads(fr: OccFrame, cgs: array<OccPoint, 4>, b: vec2<f32>, q_force: ptr<function, array<f32, 6>>) {
+    for (var seg = 0u; seg < 4u; seg++) {
+        let pt = cgs[seg];
+        let ms = s.seg_mass[seg];
         // Centripetal acceleration of the CG (r = −perp(w)).
         let w1r = vec2<f32>(-pt.w1.y, pt.w1.x);
         let w2r = vec2<f32>(-pt.w2.y, pt.w2.x);
@@ -467,12 +497,6 @@ fn occupant_inertia(fr: OccFrame, b: vec2<f32>, q_force: ptr<function, array<f32
         (*q_force)[pt.a1] = (*q_force)[pt.a1] + dot2(pt.w1, load);
         (*q_force)[pt.a2] = (*q_force)[pt.a2] + dot2(pt.w2, load);
     }
-    for (var i = 0u; i < 6u; i++) {
-        for (var j = 0u; j < i; j++) {
-            m[i][j] = m[j][i];
-        }
-    }
-    return m;
 }
 
 // Body load per unit mass at time t (model frame, m/s²) and the pulse.
@@ -525,6 +549,27 @@ fn accelerations() -> StepReport {
         cos(st.chair_q[2]),
         sin(st.chair_q[2]),
     );
+
+    // --- Mass matrix, factored first (it depends on the posture alone). ---
+    let cgs = segment_cgs(fr);
+    let m = occupant_inertia(cgs);
+    var l: array<array<f32, 6>, 6>;
+    if s.rigid {
+        // Fold the four angles into one (Tᵀ M T), padded to 6×6.
+        var mr: array<array<f32, 6>, 6>;
+        for (var i = 0u; i < 6u; i++) {
+            for (var j = 0u; j < 6u; j++) {
+                mr[min(i, 2u)][min(j, 2u)] = mr[min(i, 2u)][min(j, 2u)] + m[i][j];
+            }
+        }
+        mr[3][3] = 1.0;
+        mr[4][4] = 1.0;
+        mr[5][5] = 1.0;
+        l = cholesky_factor(mr);
+    } else {
+        l = cholesky_factor(m);
+    }
+
     forces = Forces();
     var rep: StepReport;
     rep.pulse_mps2 = load.pulse;
@@ -714,24 +759,16 @@ fn accelerations() -> StepReport {
 
     // --- Solve. ---
     var qf = forces.occ;
-    let m = occupant_inertia(fr, b, &qf);
+    occupant_loads(fr, cgs, b, &qf);
     if s.rigid {
-        // Fold the four angles into one (Tᵀ M T), padded to 6×6.
-        var mr: array<array<f32, 6>, 6>;
         var br: array<f32, 6>;
         for (var i = 0u; i < 6u; i++) {
             br[min(i, 2u)] = br[min(i, 2u)] + qf[i];
-            for (var j = 0u; j < 6u; j++) {
-                mr[min(i, 2u)][min(j, 2u)] = mr[min(i, 2u)][min(j, 2u)] + m[i][j];
-            }
         }
-        mr[3][3] = 1.0;
-        mr[4][4] = 1.0;
-        mr[5][5] = 1.0;
-        let x = cholesky_solve(mr, br);
+        let x = cholesky_solve(l, br);
         rep.occ_acc = array<f32, 6>(x[0], x[1], x[2], x[2], x[2], x[2]);
     } else {
-        rep.occ_acc = cholesky_solve(m, qf);
+        rep.occ_acc = cholesky_solve(l, qf);
     }
     let free = s.chair_free;
     rep.chair_acc = array<f32, 3>(

@@ -531,10 +531,11 @@ fn joint_torque<T: Real>(theta: T, omega: T, k: T, c: T, flex: T, ext: T, ks: T,
     (tau, e)
 }
 
-/// Solves the symmetric positive definite system `m x = b` in place by
-/// Cholesky (N ≤ 6; fixed loops, no allocation, as in the WGSL twin).
+/// Factors the symmetric positive definite `m` in place by Cholesky: its
+/// lower triangle becomes L with m = L Lᵀ (N ≤ 6; fixed loops, no
+/// allocation, as in the WGSL twin). The upper triangle is left as it was.
 #[inline(always)]
-fn cholesky_solve<T: Real, const N: usize>(m: &mut [[T; N]; N], b: &mut [T; N]) {
+fn cholesky_factor<T: Real, const N: usize>(m: &mut [[T; N]; N]) {
     for j in 0..N {
         let mut d = m[j][j];
         for k in 0..j {
@@ -551,6 +552,11 @@ fn cholesky_solve<T: Real, const N: usize>(m: &mut [[T; N]; N], b: &mut [T; N]) 
             m[i][j] = s * inv;
         }
     }
+}
+
+/// Solves `L Lᵀ x = b` in place for the factor L of [`cholesky_factor`].
+#[inline(always)]
+fn cholesky_solve<T: Real, const N: usize>(m: &[[T; N]; N], b: &mut [T; N]) {
     for i in 0..N {
         let mut s = b[i];
         for k in 0..i {
@@ -567,24 +573,23 @@ fn cholesky_solve<T: Real, const N: usize>(m: &mut [[T; N]; N], b: &mut [T; N]) 
     }
 }
 
-/// The occupant mass matrix and velocity-product forces at (q, v), plus the
-/// body-load forces for load per unit mass `b` (gravity + crash pulse).
-/// Returns M and adds into `q_force`.
-fn occupant_inertia<T: Real>(
-    s: &Setup<T>,
-    fr: &OccFrame<T>,
-    b: V2<T>,
-    q_force: &mut [T; 6],
-) -> [[T; 6]; 6] {
-    let z = T::zero();
-    let mut m = [[z; 6]; 6];
-    // CG Jacobian of each segment as an OccPoint (translation + levers).
-    let cgs = [
+/// CG of each segment as an occupant point (position, velocity, Jacobian).
+#[inline(always)]
+fn segment_cgs<T: Real>(s: &Setup<T>, fr: &OccFrame<T>) -> [OccPoint<T>; 4] {
+    [
         fr.point(PELVIS, s.cg[PELVIS]),
         fr.point(TORSO, s.cg[TORSO]),
         fr.point(HEAD, s.cg[HEAD]),
         fr.point(SHANK, s.cg[SHANK]),
-    ];
+    ]
+}
+
+/// The occupant mass matrix at q, M = Σ m Jᵀ J + Σ I eeᵀ, from the segment
+/// CG Jacobians `cgs` ([`segment_cgs`]).
+#[inline(always)]
+fn occupant_inertia<T: Real>(s: &Setup<T>, cgs: &[OccPoint<T>; 4]) -> [[T; 6]; 6] {
+    let z = T::zero();
+    let mut m = [[z; 6]; 6];
     for seg in 0..4 {
         let pt = &cgs[seg];
         let ms = s.seg_mass[seg];
@@ -599,6 +604,29 @@ fn occupant_inertia<T: Real>(
             }
         }
         m[seg + 2][seg + 2] = m[seg + 2][seg + 2] + s.seg_inertia[seg];
+    }
+    for i in 0..6 {
+        for j in 0..i {
+            m[i][j] = m[j][i];
+        }
+    }
+    // The angle block was filled symmetrically above; this mirrors rows 0–1.
+    m
+}
+
+/// Adds the velocity-product forces at (q, v) and the body-load forces for
+/// load per unit mass `b` (gravity + crash pulse) into `q_force`.
+#[inline(always)]
+fn occupant_loads<T: Real>(
+    s: &Setup<T>,
+    fr: &OccFrame<T>,
+    cgs: &[OccPoint<T>; 4],
+    b: V2<T>,
+    q_force: &mut [T; 6],
+) {
+    for seg in 0..4 {
+        let pt = &cgs[seg];
+        let ms = s.seg_mass[seg];
         // Centripetal acceleration of the CG: −Σ ω² r over the chain's arms
         // (the lever w is perp(r), so r = −perp(w)).
         let w1r = v2(-pt.w1.z, pt.w1.x);
@@ -612,13 +640,6 @@ fn occupant_inertia<T: Real>(
         q_force[pt.a1] = q_force[pt.a1] + pt.w1.dot(load);
         q_force[pt.a2] = q_force[pt.a2] + pt.w2.dot(load);
     }
-    for i in 0..6 {
-        for j in 0..i {
-            m[i][j] = m[j][i];
-        }
-    }
-    // The angle block was filled symmetrically above; this mirrors rows 0–1.
-    m
 }
 
 /// One scenario's body load per unit mass at time `t` (model frame, m/s²),
@@ -650,6 +671,34 @@ pub fn accelerations<T: Real>(
         c: st.chair_q[2].cos(),
         s: st.chair_q[2].sin(),
     };
+
+    // --- Mass matrix, factored first. It depends on the posture alone, so
+    // its sqrt/divide chain overlaps the contact evaluation below instead of
+    // waiting for it (the same arithmetic as factoring after the contacts).
+    let cgs = segment_cgs(s, &fr);
+    let mut m = occupant_inertia(s, &cgs);
+    for i in 0..6 {
+        if s.occ_free[i] <= z {
+            for j in 0..6 {
+                m[i][j] = z;
+                m[j][i] = z;
+            }
+            m[i][i] = T::one();
+        }
+    }
+    let fold = |i: usize| i.min(2);
+    let mut mr = [[z; 3]; 3];
+    if s.rigid {
+        for i in 0..6 {
+            for j in 0..6 {
+                mr[fold(i)][fold(j)] = mr[fold(i)][fold(j)] + m[i][j];
+            }
+        }
+        cholesky_factor(&mut mr);
+    } else {
+        cholesky_factor(&mut m);
+    }
+
     let mut f = Forces {
         occ: [z; 6],
         chair: [z; 3],
@@ -1002,31 +1051,21 @@ pub fn accelerations<T: Real>(
 
     // --- Solve. ---
     let mut qf = f.occ;
-    let mut m = occupant_inertia(s, &fr, b, &mut qf);
+    occupant_loads(s, &fr, &cgs, b, &mut qf);
     for i in 0..6 {
         if s.occ_free[i] <= z {
-            for j in 0..6 {
-                m[i][j] = z;
-                m[j][i] = z;
-            }
-            m[i][i] = T::one();
             qf[i] = z;
         }
     }
     if s.rigid {
-        let mut mr = [[z; 3]; 3];
         let mut br = [z; 3];
-        let fold = |i: usize| i.min(2);
         for i in 0..6 {
             br[fold(i)] = br[fold(i)] + qf[i];
-            for j in 0..6 {
-                mr[fold(i)][fold(j)] = mr[fold(i)][fold(j)] + m[i][j];
-            }
         }
-        cholesky_solve(&mut mr, &mut br);
+        cholesky_solve(&mr, &mut br);
         rep.occ_acc = [br[0], br[1], br[2], br[2], br[2], br[2]];
     } else {
-        cholesky_solve(&mut m, &mut qf);
+        cholesky_solve(&m, &mut qf);
         rep.occ_acc = qf;
     }
     let free = s.chair_free;
@@ -1100,8 +1139,7 @@ pub fn mechanical_energy<T: Real>(s: &Setup<T>, st: &CrashState<T>, tables: &Tab
     let rep = accelerations(s, &mut probe, tables);
     let (b, _) = body_load(s, st.time_s, tables);
     let fr = OccFrame::new(s, &st.occ_q, &st.occ_v);
-    let mut unused = [T::zero(); 6];
-    let m = occupant_inertia(s, &fr, b, &mut unused);
+    let m = occupant_inertia(s, &segment_cgs(s, &fr));
     let v = &st.occ_v;
     let mut kinetic = T::zero();
     for i in 0..6 {
