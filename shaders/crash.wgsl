@@ -60,34 +60,41 @@ struct Points {
     castor_z: f32,
 }
 
-fn points() -> Points {
+// `trig` is the state's Trig: rot(v, c, s) with its (cos, sin) is
+// rotated(v, angle).
+fn points(trig: Trig) -> Points {
     let q = st.occ_q;
+    let pelvis = trig.occ[PELVIS];
+    let torso = trig.occ[TORSO];
+    let head_cs = trig.occ[HEAD];
+    let pc = trig.chair.x;
+    let ps = trig.chair.y;
     let hip = vec2<f32>(q[0], q[1]);
-    let neck = rotated(s.neck, q[3]);
-    let head = hip + neck + rotated(s.cg[HEAD], q[4]);
-    let knee = hip + rotated(s.knee, q[2]);
+    let neck = rot(s.neck, torso.x, torso.y);
+    let head = hip + neck + rot(s.cg[HEAD], head_cs.x, head_cs.y);
+    let knee = hip + rot(s.knee, pelvis.x, pelvis.y);
     let chair = vec2<f32>(st.chair_q[0], st.chair_q[1]);
-    let pitch = st.chair_q[2];
-    let seat_o = chair + rotated(s.seat.origin, pitch);
-    let seat_t = rotated(s.seat.tangent, pitch);
+    let seat_o = chair + rot(s.seat.origin, pc, ps);
+    let seat_t = rot(s.seat.tangent, pc, ps);
     return Points(
         head,
         knee,
         hip,
         chair,
         dot2(hip - seat_o, seat_t),
-        (chair + rotated(s.rear_wheel, pitch)).y,
-        (chair + rotated(s.castor, pitch)).y,
+        (chair + rot(s.rear_wheel, pc, ps)).y,
+        (chair + rot(s.castor, pc, ps)).y,
     );
 }
 
 // Head CG acceleration in the inertial frame, m/s² (gravity excluded).
-fn head_acceleration(rep: StepReport) -> vec2<f32> {
-    let q = st.occ_q;
+fn head_acceleration(trig: Trig, rep: StepReport) -> vec2<f32> {
     let v = st.occ_v;
     let a = rep.occ_acc;
-    let neck = rotated(s.neck, q[3]);
-    let head = rotated(s.cg[HEAD], q[4]);
+    let torso = trig.occ[TORSO];
+    let head_cs = trig.occ[HEAD];
+    let neck = rot(s.neck, torso.x, torso.y);
+    let head = rot(s.cg[HEAD], head_cs.x, head_cs.y);
     let rel = vec2<f32>(a[0], a[1]) + perp(neck) * a[3] + perp(head) * a[4]
         - neck * (v[3] * v[3])
         - head * (v[4] * v[4]);
@@ -108,10 +115,10 @@ struct Tracker {
 }
 
 // Tracker::new.
-fn tracker_new() -> Tracker {
+fn tracker_new(trig: Trig) -> Tracker {
     var t: Tracker;
     t.steps_per_bin = max(u32(round_half_away(INJURY_BIN_S / s.dt)), 1u);
-    t.origin = points();
+    t.origin = points(trig);
     t.torso0 = st.occ_q[3];
     t.pitch0 = st.chair_q[2];
     t.out.tip_threshold_g = s.tip_threshold_g;
@@ -125,8 +132,8 @@ fn fwd(now: vec2<f32>, then: vec2<f32>) -> f32 {
 }
 
 // Tracker::update.
-fn tracker_update(rep: StepReport) {
-    let p = points();
+fn tracker_update(trig: Trig, rep: StepReport) {
+    let p = points(trig);
     let o = tracker.origin;
     tracker.out.head_excursion_m = max(tracker.out.head_excursion_m, fwd(p.head, o.head));
     tracker.out.knee_excursion_m = max(tracker.out.knee_excursion_m, fwd(p.knee, o.knee));
@@ -187,7 +194,7 @@ fn tracker_update(rep: StepReport) {
     }
     tracker.out.contact_force_peak_n = max(tracker.out.contact_force_peak_n, total);
 
-    let a = norm(head_acceleration(rep)) / G;
+    let a = norm(head_acceleration(trig, rep)) / G;
     tracker.bin_sum = tracker.bin_sum + a;
     tracker.bin_count += 1u;
     if tracker.bin_count == tracker.steps_per_bin {
@@ -230,8 +237,8 @@ fn state_status() -> u32 {
 }
 
 // The start of the pulse phase: the tracker's origin, the first health check.
-fn begin_sim() {
-    tracker = tracker_new();
+fn begin_sim(trig: Trig) {
+    tracker = tracker_new(trig);
     status = state_status();
 }
 
@@ -242,12 +249,16 @@ fn begin_sim() {
 fn run_setup(end: u32) -> bool {
     let settle = s.settle_steps;
     let total = settle + s.sim_steps;
+    // (cos, sin) of the state's angles, for the next step and the tracker
+    // (recomputed from the state when a dispatch resumes the run).
+    var trig = trig_of();
     while k < end {
         if k < settle {
-            step();
+            step_at(trig);
+            trig = trig_of();
             k += 1u;
             if k == settle {
-                begin_sim();
+                begin_sim(trig);
             }
             continue;
         }
@@ -256,8 +267,9 @@ fn run_setup(end: u32) -> bool {
             k = total;
             break;
         }
-        let rep = step();
-        tracker_update(rep);
+        let rep = step_at(trig);
+        trig = trig_of();
+        tracker_update(trig, rep);
         if i % 64u == 63u {
             status = state_status();
         }
@@ -299,7 +311,7 @@ fn simulate(@builtin(global_invocation_id) gid: vec3<u32>) {
         k = 0u;
         status = STATUS_OK;
         if s.settle_steps == 0u {
-            begin_sim();
+            begin_sim(trig_of());
         }
     } else {
         load(i);

@@ -82,6 +82,28 @@ struct OccPoint {
     w2: vec2<f32>,
 }
 
+// Trig: (cos, sin) of the four segment angles and the chair pitch of `st`,
+// computed once per state and shared by the step and the tracker.
+struct Trig {
+    occ: array<vec2<f32>, 4>,
+    chair: vec2<f32>,
+}
+
+// Trig::of the private state `st`.
+fn trig_of() -> Trig {
+    let q = st.occ_q;
+    let pitch = st.chair_q[2];
+    return Trig(
+        array<vec2<f32>, 4>(
+            vec2<f32>(cos(q[2]), sin(q[2])),
+            vec2<f32>(cos(q[3]), sin(q[3])),
+            vec2<f32>(cos(q[4]), sin(q[4])),
+            vec2<f32>(cos(q[5]), sin(q[5])),
+        ),
+        vec2<f32>(cos(pitch), sin(pitch)),
+    );
+}
+
 struct OccFrame {
     hip: vec2<f32>,
     hip_v: vec2<f32>,
@@ -92,15 +114,10 @@ struct OccFrame {
     knee: vec2<f32>,
 }
 
-// OccFrame::new.
-fn occ_frame(q: array<f32, 6>, v: array<f32, 6>) -> OccFrame {
+// OccFrame::new, from (cos, sin) of the segment angles.
+fn occ_frame(q: array<f32, 6>, v: array<f32, 6>, cs: array<vec2<f32>, 4>) -> OccFrame {
     var fr: OccFrame;
-    fr.cs = array<vec2<f32>, 4>(
-        vec2<f32>(cos(q[2]), sin(q[2])),
-        vec2<f32>(cos(q[3]), sin(q[3])),
-        vec2<f32>(cos(q[4]), sin(q[4])),
-        vec2<f32>(cos(q[5]), sin(q[5])),
-    );
+    fr.cs = cs;
     fr.hip = vec2<f32>(q[0], q[1]);
     fr.hip_v = vec2<f32>(v[0], v[1]);
     fr.neck = rot(s.neck, fr.cs[TORSO].x, fr.cs[TORSO].y);
@@ -539,15 +556,20 @@ fn chair_floor(ch: ChairFrame, r: vec2<f32>, law: ContactLaw, slot: u32) -> vec2
 
 // Forces and accelerations at the current state `st`.
 fn accelerations() -> StepReport {
+    return accelerations_at(trig_of());
+}
+
+// accelerations_at: accelerations given the state's Trig.
+fn accelerations_at(trig: Trig) -> StepReport {
     let load = body_load(st.time_s);
     let b = load.b;
-    let fr = occ_frame(st.occ_q, st.occ_v);
+    let fr = occ_frame(st.occ_q, st.occ_v, trig.occ);
     let chair = ChairFrame(
         vec2<f32>(st.chair_q[0], st.chair_q[1]),
         vec2<f32>(st.chair_v[0], st.chair_v[1]),
         st.chair_v[2],
-        cos(st.chair_q[2]),
-        sin(st.chair_q[2]),
+        trig.chair.x,
+        trig.chair.y,
     );
 
     // --- Mass matrix, factored first (it depends on the posture alone). ---
@@ -782,7 +804,13 @@ fn accelerations() -> StepReport {
 // Advances `st` by one step (semi-implicit Euler; velocity decay while
 // settling).
 fn step() -> StepReport {
-    let rep = accelerations();
+    return step_at(trig_of());
+}
+
+// step_at: step given the state's Trig (run_setup keeps the new state's
+// trig_of for the tracker and the next step).
+fn step_at(trig: Trig) -> StepReport {
+    let rep = accelerations_at(trig);
     let dt = s.dt;
     var decay = 1.0;
     if st.time_s < 0.0 {

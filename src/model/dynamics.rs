@@ -157,6 +157,32 @@ struct OccPoint<T> {
     w2: V2<T>,
 }
 
+/// (cos, sin) of the angles a state turns its bodies by: the four segment
+/// angles (pelvis, torso, head, shank) and the chair pitch. Computed once
+/// per state: the step and the outcome tracker share them.
+#[derive(Clone, Copy, Debug)]
+pub struct Trig<T> {
+    pub occ: [(T, T); 4],
+    pub chair: (T, T),
+}
+
+impl<T: Real> Trig<T> {
+    #[inline(always)]
+    pub fn of(st: &CrashState<T>) -> Self {
+        let q = &st.occ_q;
+        let pitch = st.chair_q[2];
+        Trig {
+            occ: [
+                (q[2].cos(), q[2].sin()),
+                (q[3].cos(), q[3].sin()),
+                (q[4].cos(), q[4].sin()),
+                (q[5].cos(), q[5].sin()),
+            ],
+            chair: (pitch.cos(), pitch.sin()),
+        }
+    }
+}
+
 /// Per-step kinematics of the occupant: rotated joint offsets and the hip.
 struct OccFrame<T> {
     hip: V2<T>,
@@ -169,13 +195,9 @@ struct OccFrame<T> {
 }
 
 impl<T: Real> OccFrame<T> {
-    fn new(s: &Setup<T>, q: &[T; 6], v: &[T; 6]) -> Self {
-        let cs = [
-            (q[2].cos(), q[2].sin()),
-            (q[3].cos(), q[3].sin()),
-            (q[4].cos(), q[4].sin()),
-            (q[5].cos(), q[5].sin()),
-        ];
+    /// From the state's coordinates and (cos, sin) of its segment angles.
+    #[inline(always)]
+    fn new(s: &Setup<T>, q: &[T; 6], v: &[T; 6], cs: [(T, T); 4]) -> Self {
         OccFrame {
             hip: v2(q[0], q[1]),
             hip_v: v2(v[0], v[1]),
@@ -660,16 +682,28 @@ pub fn accelerations<T: Real>(
     st: &mut CrashState<T>,
     tables: &Tables<T>,
 ) -> StepReport<T> {
+    let trig = Trig::of(st);
+    accelerations_at(s, st, tables, &trig)
+}
+
+/// [`accelerations`] given the state's [`Trig`].
+#[inline(always)]
+fn accelerations_at<T: Real>(
+    s: &Setup<T>,
+    st: &mut CrashState<T>,
+    tables: &Tables<T>,
+    trig: &Trig<T>,
+) -> StepReport<T> {
     let z = T::zero();
     let dt = s.dt;
     let (b, pulse) = body_load(s, st.time_s, tables);
-    let fr = OccFrame::new(s, &st.occ_q, &st.occ_v);
+    let fr = OccFrame::new(s, &st.occ_q, &st.occ_v, trig.occ);
     let chair = ChairFrame {
         cg: v2(st.chair_q[0], st.chair_q[1]),
         v: v2(st.chair_v[0], st.chair_v[1]),
         omega: st.chair_v[2],
-        c: st.chair_q[2].cos(),
-        s: st.chair_q[2].sin(),
+        c: trig.chair.0,
+        s: trig.chair.1,
     };
 
     // --- Mass matrix, factored first. It depends on the posture alone, so
@@ -1111,7 +1145,20 @@ fn obstacle_contact<T: Real>(
 /// q ← q + v·dt (semi-implicit Euler). While settling, velocities decay with
 /// time constant `SETTLE_TAU_S` so the pulse starts from static equilibrium.
 pub fn step<T: Real>(s: &Setup<T>, st: &mut CrashState<T>, tables: &Tables<T>) -> StepReport<T> {
-    let rep = accelerations(s, st, tables);
+    let trig = Trig::of(st);
+    step_at(s, st, tables, &trig)
+}
+
+/// [`step`] given the state's [`Trig`]. The scenario loop keeps the new
+/// state's `Trig::of` for the tracker and the next step, so each state's
+/// angles are turned into (cos, sin) once.
+pub fn step_at<T: Real>(
+    s: &Setup<T>,
+    st: &mut CrashState<T>,
+    tables: &Tables<T>,
+    trig: &Trig<T>,
+) -> StepReport<T> {
+    let rep = accelerations_at(s, st, tables, trig);
     let dt = s.dt;
     let decay = if st.time_s < T::zero() {
         T::one() - dt / T::of(SETTLE_TAU_S)
@@ -1138,7 +1185,7 @@ pub fn mechanical_energy<T: Real>(s: &Setup<T>, st: &CrashState<T>, tables: &Tab
     let mut probe = *st;
     let rep = accelerations(s, &mut probe, tables);
     let (b, _) = body_load(s, st.time_s, tables);
-    let fr = OccFrame::new(s, &st.occ_q, &st.occ_v);
+    let fr = OccFrame::new(s, &st.occ_q, &st.occ_v, Trig::of(st).occ);
     let m = occupant_inertia(s, &segment_cgs(s, &fr));
     let v = &st.occ_v;
     let mut kinetic = T::zero();

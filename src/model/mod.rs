@@ -12,7 +12,7 @@ pub use outcome::{CRASH_OUTPUTS, CrashOutcome, OutputKind, OutputSpec, crash_out
 use crate::injury::{HeadInjury, INJURY_BIN_S};
 use crate::params::CrashParams;
 use crate::real::Real;
-use dynamics::{CrashState, FLOOR_PART_CODES, StepReport, step};
+use dynamics::{CrashState, FLOOR_PART_CODES, StepReport, Trig, step_at};
 use geometry::{HEAD, PELVIS, SHANK, Setup, TIP_LIFT_M, TORSO};
 use outcome::{STATUS_NONFINITE, STATUS_OK, STATUS_UNSTABLE};
 use pulse::G;
@@ -97,34 +97,42 @@ struct Points<T> {
     castor_z: T,
 }
 
-fn points<T: Real>(s: &Setup<T>, st: &CrashState<T>) -> Points<T> {
+/// `trig` is the state's [`Trig`]: `v.rot(c, s)` with its (cos, sin) is
+/// `v.rotated(angle)`.
+fn points<T: Real>(s: &Setup<T>, st: &CrashState<T>, trig: &Trig<T>) -> Points<T> {
     let q = &st.occ_q;
+    let [pelvis, torso, head_cs, _] = trig.occ;
+    let (pc, ps) = trig.chair;
     let hip = v2(q[0], q[1]);
-    let neck = s.neck.rotated(q[3]);
-    let head = hip + neck + s.cg[HEAD].rotated(q[4]);
-    let knee = hip + s.knee.rotated(q[2]);
+    let neck = s.neck.rot(torso.0, torso.1);
+    let head = hip + neck + s.cg[HEAD].rot(head_cs.0, head_cs.1);
+    let knee = hip + s.knee.rot(pelvis.0, pelvis.1);
     let chair = v2(st.chair_q[0], st.chair_q[1]);
-    let pitch = st.chair_q[2];
-    let seat_o = chair + s.seat.origin.rotated(pitch);
-    let seat_t = s.seat.tangent.rotated(pitch);
+    let seat_o = chair + s.seat.origin.rot(pc, ps);
+    let seat_t = s.seat.tangent.rot(pc, ps);
     Points {
         head,
         knee,
         hip,
         chair,
         hip_on_seat: (hip - seat_o).dot(seat_t),
-        rear_wheel_z: (chair + s.rear_wheel.rotated(pitch)).z,
-        castor_z: (chair + s.castor.rotated(pitch)).z,
+        rear_wheel_z: (chair + s.rear_wheel.rot(pc, ps)).z,
+        castor_z: (chair + s.castor.rot(pc, ps)).z,
     }
 }
 
 /// Head CG acceleration in the inertial frame, m/s² (gravity excluded).
-fn head_acceleration<T: Real>(s: &Setup<T>, st: &CrashState<T>, rep: &StepReport<T>) -> V2<T> {
-    let q = &st.occ_q;
+fn head_acceleration<T: Real>(
+    s: &Setup<T>,
+    st: &CrashState<T>,
+    trig: &Trig<T>,
+    rep: &StepReport<T>,
+) -> V2<T> {
     let v = &st.occ_v;
     let a = &rep.occ_acc;
-    let neck = s.neck.rotated(q[3]);
-    let head = s.cg[HEAD].rotated(q[4]);
+    let [_, torso, head_cs, _] = trig.occ;
+    let neck = s.neck.rot(torso.0, torso.1);
+    let head = s.cg[HEAD].rot(head_cs.0, head_cs.1);
     let rel = v2(a[0], a[1]) + neck.perp() * a[3] + head.perp() * a[4]
         - neck * (v[3] * v[3])
         - head * (v[4] * v[4]);
@@ -146,10 +154,10 @@ struct Tracker<T> {
 }
 
 impl<T: Real> Tracker<T> {
-    fn new(s: &Setup<T>, st: &CrashState<T>) -> Self {
+    fn new(s: &Setup<T>, st: &CrashState<T>, trig: &Trig<T>) -> Self {
         let steps_per_bin = ((T::of(INJURY_BIN_S) / s.dt).round().f64() as u32).max(1);
         Tracker {
-            origin: points(s, st),
+            origin: points(s, st, trig),
             torso0: st.occ_q[3],
             pitch0: st.chair_q[2],
             out: CrashOutcome {
@@ -164,8 +172,8 @@ impl<T: Real> Tracker<T> {
         }
     }
 
-    fn update(&mut self, s: &Setup<T>, st: &CrashState<T>, rep: &StepReport<T>) {
-        let p = points(s, st);
+    fn update(&mut self, s: &Setup<T>, st: &CrashState<T>, trig: &Trig<T>, rep: &StepReport<T>) {
+        let p = points(s, st, trig);
         let o = &self.origin;
         let out = &mut self.out;
         let fwd = |now: V2<T>, then: V2<T>| s.facing * (now.x - then.x);
@@ -212,7 +220,7 @@ impl<T: Real> Tracker<T> {
         }
         out.contact_force_peak_n = out.contact_force_peak_n.max(total);
 
-        let a = head_acceleration(s, st, rep).norm() / T::of(G);
+        let a = head_acceleration(s, st, trig, rep).norm() / T::of(G);
         self.bin_sum = self.bin_sum + a;
         self.bin_count += 1;
         if self.bin_count == self.steps_per_bin {
@@ -272,11 +280,12 @@ pub fn simulate_traced<T: Real>(
     let mut origin: Option<Points<T>> = None;
     let mut angle0 = [T::zero(); 4];
     let out = run(params, tables, every_steps.max(1), &mut |s, st, rep| {
+        let trig = Trig::of(st);
         let o = *origin.get_or_insert_with(|| {
             angle0 = [st.occ_q[2], st.occ_q[3], st.occ_q[4], st.chair_q[2]];
-            points(s, st)
+            points(s, st, &trig)
         });
-        let p = points(s, st);
+        let p = points(s, st, &trig);
         let deg = 180.0 / std::f64::consts::PI;
         let dx = |a: V2<T>, b: V2<T>| (s.facing * (a.x - b.x)).f64();
         let dz = |a: V2<T>, b: V2<T>| (a.z - b.z).f64();
@@ -298,7 +307,7 @@ pub fn simulate_traced<T: Real>(
             dz(p.head, o.head),
             dx(p.knee, o.knee),
             dz(p.knee, o.knee),
-            head_acceleration(s, st, rep).norm().f64() / G,
+            head_acceleration(s, st, &trig, rep).norm().f64() / G,
             rep.seat_normal_n.f64(),
             rep.seat_friction_n.f64().abs(),
             rep.back_normal_n.f64(),
@@ -342,17 +351,21 @@ pub fn run_setup<T: Real>(
     observe: &mut Observer<T>,
 ) -> CrashOutcome<T> {
     let mut st = CrashState::initial(s);
+    // (cos, sin) of the state's angles, for the next step and the tracker.
+    let mut trig = Trig::of(&st);
     for _ in 0..s.settle_steps {
-        step(s, &mut st, tables);
+        step_at(s, &mut st, tables, &trig);
+        trig = Trig::of(&st);
     }
-    let mut tracker = Tracker::new(s, &st);
+    let mut tracker = Tracker::new(s, &st, &trig);
     let mut status = state_status(&st);
     for i in 0..s.sim_steps {
         if status != STATUS_OK {
             break;
         }
-        let rep = step(s, &mut st, tables);
-        tracker.update(s, &st, &rep);
+        let rep = step_at(s, &mut st, tables, &trig);
+        trig = Trig::of(&st);
+        tracker.update(s, &st, &trig, &rep);
         if every > 0 && (i as usize).is_multiple_of(every) {
             observe(s, &st, &rep);
         }
