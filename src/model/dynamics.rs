@@ -554,45 +554,90 @@ fn joint_torque<T: Real>(theta: T, omega: T, k: T, c: T, flex: T, ext: T, ks: T,
 }
 
 /// Factors the symmetric positive definite `m` in place by Cholesky: its
-/// lower triangle becomes L with m = L Lᵀ (N ≤ 6; fixed loops, no
-/// allocation, as in the WGSL twin). The upper triangle is left as it was.
+/// lower triangle becomes L with m = L Lᵀ (N ≤ 6, as in the WGSL twin). The
+/// upper triangle is left as it was.
+///
+/// Column by column with compile-time indices: every loop has a constant
+/// trip count, so the factor unrolls and the matrix stays in registers
+/// (a loop over a runtime `j` kept it in memory). The arithmetic and its
+/// order are the plain `for j in 0..N` loop's.
 #[inline(always)]
 fn cholesky_factor<T: Real, const N: usize>(m: &mut [[T; N]; N]) {
-    for j in 0..N {
-        let mut d = m[j][j];
-        for k in 0..j {
-            d = d - m[j][k] * m[j][k];
+    const { assert!(N <= 6) };
+    cholesky_column::<T, N, 0>(m);
+    cholesky_column::<T, N, 1>(m);
+    cholesky_column::<T, N, 2>(m);
+    cholesky_column::<T, N, 3>(m);
+    cholesky_column::<T, N, 4>(m);
+    cholesky_column::<T, N, 5>(m);
+}
+
+/// Column `J` of [`cholesky_factor`] (nothing when `J ≥ N`).
+#[inline(always)]
+fn cholesky_column<T: Real, const N: usize, const J: usize>(m: &mut [[T; N]; N]) {
+    if J >= N {
+        return;
+    }
+    let mut d = m[J][J];
+    for k in 0..J {
+        d = d - m[J][k] * m[J][k];
+    }
+    let d = d.max(T::of(1e-12)).sqrt();
+    m[J][J] = d;
+    let inv = T::one() / d;
+    for i in (J + 1)..N {
+        let mut s = m[i][J];
+        for k in 0..J {
+            s = s - m[i][k] * m[J][k];
         }
-        let d = d.max(T::of(1e-12)).sqrt();
-        m[j][j] = d;
-        let inv = T::one() / d;
-        for i in (j + 1)..N {
-            let mut s = m[i][j];
-            for k in 0..j {
-                s = s - m[i][k] * m[j][k];
-            }
-            m[i][j] = s * inv;
-        }
+        m[i][J] = s * inv;
     }
 }
 
-/// Solves `L Lᵀ x = b` in place for the factor L of [`cholesky_factor`].
+/// Solves `L Lᵀ x = b` in place for the factor L of [`cholesky_factor`]:
+/// forward substitution for rows 0, 1, …, then back substitution for rows
+/// N − 1, …, 0 (unrolled like the factor).
 #[inline(always)]
 fn cholesky_solve<T: Real, const N: usize>(m: &[[T; N]; N], b: &mut [T; N]) {
-    for i in 0..N {
-        let mut s = b[i];
-        for k in 0..i {
-            s = s - m[i][k] * b[k];
-        }
-        b[i] = s / m[i][i];
+    const { assert!(N <= 6) };
+    forward_row::<T, N, 0>(m, b);
+    forward_row::<T, N, 1>(m, b);
+    forward_row::<T, N, 2>(m, b);
+    forward_row::<T, N, 3>(m, b);
+    forward_row::<T, N, 4>(m, b);
+    forward_row::<T, N, 5>(m, b);
+    back_row::<T, N, 5>(m, b);
+    back_row::<T, N, 4>(m, b);
+    back_row::<T, N, 3>(m, b);
+    back_row::<T, N, 2>(m, b);
+    back_row::<T, N, 1>(m, b);
+    back_row::<T, N, 0>(m, b);
+}
+
+/// Row `I` of the forward substitution L y = b (nothing when `I ≥ N`).
+#[inline(always)]
+fn forward_row<T: Real, const N: usize, const I: usize>(m: &[[T; N]; N], b: &mut [T; N]) {
+    if I >= N {
+        return;
     }
-    for i in (0..N).rev() {
-        let mut s = b[i];
-        for k in (i + 1)..N {
-            s = s - m[k][i] * b[k];
-        }
-        b[i] = s / m[i][i];
+    let mut s = b[I];
+    for k in 0..I {
+        s = s - m[I][k] * b[k];
     }
+    b[I] = s / m[I][I];
+}
+
+/// Row `I` of the back substitution Lᵀ x = y (nothing when `I ≥ N`).
+#[inline(always)]
+fn back_row<T: Real, const N: usize, const I: usize>(m: &[[T; N]; N], b: &mut [T; N]) {
+    if I >= N {
+        return;
+    }
+    let mut s = b[I];
+    for k in (I + 1)..N {
+        s = s - m[k][I] * b[k];
+    }
+    b[I] = s / m[I][I];
 }
 
 /// CG of each segment as an occupant point (position, velocity, Jacobian).
@@ -612,21 +657,12 @@ fn segment_cgs<T: Real>(s: &Setup<T>, fr: &OccFrame<T>) -> [OccPoint<T>; 4] {
 fn occupant_inertia<T: Real>(s: &Setup<T>, cgs: &[OccPoint<T>; 4]) -> [[T; 6]; 6] {
     let z = T::zero();
     let mut m = [[z; 6]; 6];
-    for seg in 0..4 {
-        let pt = &cgs[seg];
-        let ms = s.seg_mass[seg];
-        let cols = [(pt.a1, pt.w1), (pt.a2, pt.w2)];
-        m[0][0] = m[0][0] + ms;
-        m[1][1] = m[1][1] + ms;
-        for &(a, w) in &cols {
-            m[0][a] = m[0][a] + ms * w.x;
-            m[1][a] = m[1][a] + ms * w.z;
-            for &(a2, w2) in &cols {
-                m[a][a2] = m[a][a2] + ms * w.dot(w2);
-            }
-        }
-        m[seg + 2][seg + 2] = m[seg + 2][seg + 2] + s.seg_inertia[seg];
-    }
+    // Segment by segment in order, each a call with a constant `seg`: the
+    // column indices are then constants and M stays in registers.
+    segment_inertia(s, PELVIS, &cgs[PELVIS], &mut m);
+    segment_inertia(s, TORSO, &cgs[TORSO], &mut m);
+    segment_inertia(s, HEAD, &cgs[HEAD], &mut m);
+    segment_inertia(s, SHANK, &cgs[SHANK], &mut m);
     for i in 0..6 {
         for j in 0..i {
             m[i][j] = m[j][i];
@@ -634,6 +670,23 @@ fn occupant_inertia<T: Real>(s: &Setup<T>, cgs: &[OccPoint<T>; 4]) -> [[T; 6]; 6
     }
     // The angle block was filled symmetrically above; this mirrors rows 0–1.
     m
+}
+
+/// Segment `seg`'s term of [`occupant_inertia`]: m Jᵀ J + I eeᵀ.
+#[inline(always)]
+fn segment_inertia<T: Real>(s: &Setup<T>, seg: usize, pt: &OccPoint<T>, m: &mut [[T; 6]; 6]) {
+    let ms = s.seg_mass[seg];
+    let cols = [(pt.a1, pt.w1), (pt.a2, pt.w2)];
+    m[0][0] = m[0][0] + ms;
+    m[1][1] = m[1][1] + ms;
+    for &(a, w) in &cols {
+        m[0][a] = m[0][a] + ms * w.x;
+        m[1][a] = m[1][a] + ms * w.z;
+        for &(a2, w2) in &cols {
+            m[a][a2] = m[a][a2] + ms * w.dot(w2);
+        }
+    }
+    m[seg + 2][seg + 2] = m[seg + 2][seg + 2] + s.seg_inertia[seg];
 }
 
 /// Adds the velocity-product forces at (q, v) and the body-load forces for
@@ -646,22 +699,36 @@ fn occupant_loads<T: Real>(
     b: V2<T>,
     q_force: &mut [T; 6],
 ) {
-    for seg in 0..4 {
-        let pt = &cgs[seg];
-        let ms = s.seg_mass[seg];
-        // Centripetal acceleration of the CG: −Σ ω² r over the chain's arms
-        // (the lever w is perp(r), so r = −perp(w)).
-        let w1r = v2(-pt.w1.z, pt.w1.x);
-        let w2r = v2(-pt.w2.z, pt.w2.x);
-        let o1 = fr.omega[pt.a1 - 2];
-        let o2 = fr.omega[pt.a2 - 2];
-        let centripetal = (w1r * (o1 * o1) + w2r * (o2 * o2)) * (-T::one());
-        let load = (b - centripetal) * ms;
-        q_force[0] = q_force[0] + load.x;
-        q_force[1] = q_force[1] + load.z;
-        q_force[pt.a1] = q_force[pt.a1] + pt.w1.dot(load);
-        q_force[pt.a2] = q_force[pt.a2] + pt.w2.dot(load);
-    }
+    // In segment order, unrolled like `occupant_inertia`.
+    segment_load(s, fr, PELVIS, &cgs[PELVIS], b, q_force);
+    segment_load(s, fr, TORSO, &cgs[TORSO], b, q_force);
+    segment_load(s, fr, HEAD, &cgs[HEAD], b, q_force);
+    segment_load(s, fr, SHANK, &cgs[SHANK], b, q_force);
+}
+
+/// Segment `seg`'s term of [`occupant_loads`].
+#[inline(always)]
+fn segment_load<T: Real>(
+    s: &Setup<T>,
+    fr: &OccFrame<T>,
+    seg: usize,
+    pt: &OccPoint<T>,
+    b: V2<T>,
+    q_force: &mut [T; 6],
+) {
+    let ms = s.seg_mass[seg];
+    // Centripetal acceleration of the CG: −Σ ω² r over the chain's arms
+    // (the lever w is perp(r), so r = −perp(w)).
+    let w1r = v2(-pt.w1.z, pt.w1.x);
+    let w2r = v2(-pt.w2.z, pt.w2.x);
+    let o1 = fr.omega[pt.a1 - 2];
+    let o2 = fr.omega[pt.a2 - 2];
+    let centripetal = (w1r * (o1 * o1) + w2r * (o2 * o2)) * (-T::one());
+    let load = (b - centripetal) * ms;
+    q_force[0] = q_force[0] + load.x;
+    q_force[1] = q_force[1] + load.z;
+    q_force[pt.a1] = q_force[pt.a1] + pt.w1.dot(load);
+    q_force[pt.a2] = q_force[pt.a2] + pt.w2.dot(load);
 }
 
 /// One scenario's body load per unit mass at time `t` (model frame, m/s²),
@@ -744,7 +811,6 @@ fn accelerations_at<T: Real>(
     };
     let slip = &mut st.slip;
     let up = v2(z, T::one());
-    let fwd = v2(T::one(), z);
 
     // --- Wheelchair on the floor: tyres, and frame strikes. ---
     let chair_floor =
@@ -839,22 +905,29 @@ fn accelerations_at<T: Real>(
     rep.seat_friction_n = h1.friction + h2.friction;
     rep.seat_force = h1.force + h2.force;
     rep.ischial_along_seat = h1.along;
-    for (r, seg, slot) in [
-        (s.pelvis_back, PELVIS, C_BACK_PELVIS),
-        (s.lumbar, TORSO, C_BACK_LUMBAR),
-        (s.upper_back, TORSO, C_BACK_UPPER),
-    ] {
-        let pt = fr.point(seg, r);
-        let h = chair_surface_contact(
-            &chair,
-            &s.back,
-            &pt,
-            &s.back_law,
-            T::one(),
-            &mut slip[slot],
-            dt,
-            &mut f,
-        );
+    // The three back contacts in order, written out: constant segment and
+    // slot indices keep the force accumulators in registers (a loop over
+    // them made the indices runtime values, which kept them in memory).
+    macro_rules! back {
+        ($seg:expr, $r:expr, $slot:expr) => {
+            chair_surface_contact(
+                &chair,
+                &s.back,
+                &fr.point($seg, $r),
+                &s.back_law,
+                T::one(),
+                &mut slip[$slot],
+                dt,
+                &mut f,
+            )
+        };
+    }
+    let hits = [
+        back!(PELVIS, s.pelvis_back, C_BACK_PELVIS),
+        back!(TORSO, s.lumbar, C_BACK_LUMBAR),
+        back!(TORSO, s.upper_back, C_BACK_UPPER),
+    ];
+    for h in &hits {
         rep.back_normal_n = rep.back_normal_n + h.normal;
         rep.back_force += h.force;
     }
@@ -916,34 +989,21 @@ fn accelerations_at<T: Real>(
     let abdomen = fr.point(TORSO, s.abdomen);
     let knee = fr.point(SHANK, V2::zero());
     let toe = fr.point(SHANK, s.toe);
-    let occ_parts = [
-        (head, s.radius_head),
-        (chest, s.radius_chest),
-        (abdomen, s.radius_chest),
-        (knee, s.radius_knee),
-        (toe, s.radius_toe),
-    ];
-    for (i, (pt, r)) in occ_parts.iter().enumerate() {
-        let (depth, n) = box_depth(pt.p, *r, &s.obstacle);
-        let depth = if s.obstacle_on > z { depth } else { -T::one() };
-        let t = n.perp();
-        let rate = -pt.v.dot(n);
-        let law = ContactLaw {
-            stiffness: s.obstacle_law.stiffness,
-            ..s.obstacle_law
+    // Part by part, written out (a loop over the parts made the force
+    // accumulators' indices runtime values, which kept them in memory).
+    macro_rules! sphere {
+        ($i:expr, $pt:expr, $r:expr) => {
+            obstacle_sphere(s, tables, &$pt, $r, &mut slip[C_OBSTACLE + $i], &mut f)
         };
-        let (nf, ft) = obstacle_contact(
-            depth,
-            rate,
-            pt.v.dot(t),
-            &law,
-            s,
-            tables,
-            &mut slip[C_OBSTACLE + i],
-            dt,
-            &mut f.elastic,
-        );
-        f.on_occ(pt, n * nf + t * ft);
+    }
+    let spheres = [
+        sphere!(0, head, s.radius_head),
+        sphere!(1, chest, s.radius_chest),
+        sphere!(2, abdomen, s.radius_chest),
+        sphere!(3, knee, s.radius_knee),
+        sphere!(4, toe, s.radius_toe),
+    ];
+    for (i, (nf, rate)) in spheres.into_iter().enumerate() {
         rep.obstacle_n[i] = nf;
         rep.obstacle_speed[i] = rate;
         rep.obstacle_part[i] = OBSTACLE_SPHERE_CODES[i];
@@ -1018,26 +1078,20 @@ fn accelerations_at<T: Real>(
 
     // --- Body parts on the floor (after ejection or tip-over). ---
     let buttock = fr.point(PELVIS, s.ischial + up * s.radius_buttock);
-    let floor_parts = [
-        (head, s.radius_head),
-        (chest, s.radius_chest),
-        (knee, s.radius_knee),
-        (toe, s.radius_toe),
-        (buttock, s.radius_buttock),
+    // Part by part, written out (as for the obstacle).
+    macro_rules! floor {
+        ($i:expr, $pt:expr, $r:expr) => {
+            floor_part(s, &$pt, $r, &mut slip[C_FLOOR + $i], &mut f)
+        };
+    }
+    let floors = [
+        floor!(0, head, s.radius_head),
+        floor!(1, chest, s.radius_chest),
+        floor!(2, knee, s.radius_knee),
+        floor!(3, toe, s.radius_toe),
+        floor!(4, buttock, s.radius_buttock),
     ];
-    for (i, (pt, r)) in floor_parts.iter().enumerate() {
-        let rate = -pt.v.z;
-        let (nf, ft) = contact_force(
-            *r - pt.p.z,
-            rate,
-            pt.v.x,
-            &s.floor_law,
-            T::of(1e3),
-            &mut slip[C_FLOOR + i],
-            dt,
-            &mut f.elastic,
-        );
-        f.on_occ(pt, up * nf + fwd * ft);
+    for (i, (nf, rate)) in floors.into_iter().enumerate() {
         rep.floor_n[i] = nf;
         rep.floor_speed[i] = rate;
     }
@@ -1109,6 +1163,70 @@ fn accelerations_at<T: Real>(
         f.chair[2] / s.chair_inertia * free,
     ];
     rep
+}
+
+/// An occupant contact sphere (centre `pt`, radius `r`) against the
+/// obstacle box: applies the force, returns (N, closing rate).
+#[inline(always)]
+fn obstacle_sphere<T: Real>(
+    s: &Setup<T>,
+    tables: &Tables<T>,
+    pt: &OccPoint<T>,
+    r: T,
+    slip: &mut T,
+    f: &mut Forces<T>,
+) -> (T, T) {
+    let (depth, n) = box_depth(pt.p, r, &s.obstacle);
+    let depth = if s.obstacle_on > T::zero() {
+        depth
+    } else {
+        -T::one()
+    };
+    let t = n.perp();
+    let rate = -pt.v.dot(n);
+    let law = ContactLaw {
+        stiffness: s.obstacle_law.stiffness,
+        ..s.obstacle_law
+    };
+    let (nf, ft) = obstacle_contact(
+        depth,
+        rate,
+        pt.v.dot(t),
+        &law,
+        s,
+        tables,
+        slip,
+        s.dt,
+        &mut f.elastic,
+    );
+    f.on_occ(pt, n * nf + t * ft);
+    (nf, rate)
+}
+
+/// An occupant contact sphere (centre `pt`, radius `r`) on the floor:
+/// applies the force, returns (N, closing rate).
+#[inline(always)]
+fn floor_part<T: Real>(
+    s: &Setup<T>,
+    pt: &OccPoint<T>,
+    r: T,
+    slip: &mut T,
+    f: &mut Forces<T>,
+) -> (T, T) {
+    let rate = -pt.v.z;
+    let (nf, ft) = contact_force(
+        r - pt.p.z,
+        rate,
+        pt.v.x,
+        &s.floor_law,
+        T::of(1e3),
+        slip,
+        s.dt,
+        &mut f.elastic,
+    );
+    let (up, fwd) = (v2(T::zero(), T::one()), v2(T::one(), T::zero()));
+    f.on_occ(pt, up * nf + fwd * ft);
+    (nf, rate)
 }
 
 /// Obstacle contact: the force–deflection law plus damping, and friction.
