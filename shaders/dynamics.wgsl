@@ -355,6 +355,16 @@ fn box_depth(c: vec2<f32>, r: f32, b: ObstacleBox) -> BoxHit {
     return BoxHit(r + faces[best], normals[best]);
 }
 
+// box_clear: whether a sphere is certainly clear of the box (squared
+// distance of its centre above (1.01 r)², and finite): its contact would add
+// nothing, so the caller skips it.
+fn box_clear(c: vec2<f32>, r: f32, b: ObstacleBox) -> bool {
+    let q = vec2<f32>(min(max(c.x, b.x0), b.x1), min(max(c.y, b.z0), b.z1));
+    let d = c - q;
+    let d2 = dot2(d, d);
+    return d2 > r * r * 1.0201 && is_finite(d2);
+}
+
 fn law_deflection_m(k: u32) -> f32 {
     return tables[2u * globals.n_pulse + k];
 }
@@ -676,6 +686,13 @@ fn accelerations_at(trig: Trig) -> StepReport {
     let occ_radii = array<f32, 5>(s.radius_head, s.radius_chest, s.radius_chest, s.radius_knee, s.radius_toe);
     for (var i = 0u; i < 5u; i++) {
         let pt = occ_parts[i];
+        rep.obstacle_part[i] = obstacle_sphere_code(i);
+        if box_clear(pt.p, occ_radii[i], s.obstacle) {
+            st.slip[C_OBSTACLE + i] = 0.0;
+            rep.obstacle_n[i] = 0.0;
+            rep.obstacle_speed[i] = 0.0;
+            continue;
+        }
         let hit = box_depth(pt.p, occ_radii[i], s.obstacle);
         let depth = select(-1.0, hit.depth, s.obstacle_on > 0.0);
         let n = hit.normal;
@@ -685,21 +702,26 @@ fn accelerations_at(trig: Trig) -> StepReport {
         on_occ(pt, n * nf.x + t * nf.y);
         rep.obstacle_n[i] = nf.x;
         rep.obstacle_speed[i] = rate;
-        rep.obstacle_part[i] = obstacle_sphere_code(i);
     }
     {
         let e = chair_point(chair, s.plate_edge);
-        let hit = box_depth(e.p, 0.02, s.obstacle);
-        let depth = select(-1.0, hit.depth, s.obstacle_on > 0.0);
-        let n = hit.normal;
-        let t = perp(n);
-        let rate = -dot2(e.v, n);
         let i = N_OBSTACLE_SPHERES - 1u;
-        let nf = obstacle_contact(depth, rate, dot2(e.v, t), s.obstacle_law, C_OBSTACLE + i);
-        on_chair(e.w, n * nf.x + t * nf.y);
-        rep.obstacle_n[i] = nf.x;
-        rep.obstacle_speed[i] = rate;
         rep.obstacle_part[i] = obstacle_sphere_code(i);
+        if box_clear(e.p, 0.02, s.obstacle) {
+            st.slip[C_OBSTACLE + i] = 0.0;
+            rep.obstacle_n[i] = 0.0;
+            rep.obstacle_speed[i] = 0.0;
+        } else {
+            let hit = box_depth(e.p, 0.02, s.obstacle);
+            let depth = select(-1.0, hit.depth, s.obstacle_on > 0.0);
+            let n = hit.normal;
+            let t = perp(n);
+            let rate = -dot2(e.v, n);
+            let nf = obstacle_contact(depth, rate, dot2(e.v, t), s.obstacle_law, C_OBSTACLE + i);
+            on_chair(e.w, n * nf.x + t * nf.y);
+            rep.obstacle_n[i] = nf.x;
+            rep.obstacle_speed[i] = rate;
+        }
     }
     // The box's near-face edges against the front of the torso.
     let corners = array<vec2<f32>, 2>(

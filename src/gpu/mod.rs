@@ -4,10 +4,11 @@
 //! The kernels live in `shaders/`, one file per Rust module they mirror
 //! ([`shaders`]): each WGSL function has a same-named Rust twin in
 //! `src/model/` (`setup` ↔ `Setup::new`, `contact_force`, `edge_contact`,
-//! `face_probe`, `box_depth`, `obstacle_contact`, `tether_force`,
-//! `joint_torque`, `cholesky_factor`, `cholesky_solve`, `segment_cgs`,
-//! `occupant_inertia`, `occupant_loads`, `body_load`, `accelerations`,
-//! `step`, `push_bin`, `run_setup`, …), so the two read side by side. The host-shared structs (`CrashParams`, `CrashOutcome`,
+//! `face_probe`, `box_depth`, `box_clear`, `obstacle_contact`,
+//! `tether_force`, `joint_torque`, `cholesky_factor`, `cholesky_solve`,
+//! `segment_cgs`, `occupant_inertia`, `occupant_loads`, `body_load`,
+//! `accelerations`, `step`, `push_bin`, `run_setup`, …), so the two read side
+//! by side. The host-shared structs (`CrashParams`, `CrashOutcome`,
 //! `CrashState`, `HeadInjury`, [`Globals`], [`Progress`], [`PhiloxJob`],
 //! [`PhiloxResult`]) mirror the `#[repr(C)]` Rust types field for field;
 //! `tests/gpu.rs` parses the WGSL with naga and checks every name, offset and

@@ -122,7 +122,9 @@ pub struct StepReport<T> {
     pub lap_belt_n: T,
     pub shoulder_belt_n: T,
     pub tiedown_n: T,
-    /// Normal force and approach speed (positive closing) of each obstacle contact.
+    /// Normal force and approach speed (positive closing) of each obstacle
+    /// contact; the speed is that of a part in contact or near it (0 for a
+    /// sphere clear of the box).
     pub obstacle_n: [T; N_OBSTACLE_PARTS],
     pub obstacle_speed: [T; N_OBSTACLE_PARTS],
     /// `CONTACT_PARTS` code of each obstacle contact this step.
@@ -493,6 +495,20 @@ fn box_depth<T: Real>(c: V2<T>, r: T, b: &ObstacleBox<T>) -> (T, V2<T>) {
         }
     }
     (r + faces[best], normals[best])
+}
+
+/// Whether a sphere (centre `c`, radius `r`) is certainly clear of the box:
+/// the squared distance of its centre from the box exceeds (1.01 r)², so
+/// [`box_depth`] would give a depth r − |d| ≤ 0 (√ is correctly rounded
+/// and monotone, and the margin covers the rounding of r²), and it is
+/// finite, so that depth's contact adds exactly nothing: a zero force along
+/// a finite normal on a finite lever.
+#[inline(always)]
+fn box_clear<T: Real>(c: V2<T>, r: T, b: &ObstacleBox<T>) -> bool {
+    let q = v2(c.x.max(b.x0).min(b.x1), c.z.max(b.z0).min(b.z1));
+    let d = c - q;
+    let d2 = d.dot(d);
+    d2 > r * r * T::of(1.0201) && d2 < T::infinity()
 }
 
 /// Force–deflection law: linear, or the tabulated CSV law (linear
@@ -1010,23 +1026,29 @@ fn accelerations_at<T: Real>(
     }
     {
         let (edge_p, edge_v, edge_w) = chair.point(s.plate_edge);
-        let (depth, n) = box_depth(edge_p, T::of(0.02), &s.obstacle);
-        let depth = if s.obstacle_on > z { depth } else { -T::one() };
-        let t = n.perp();
-        let rate = -edge_v.dot(n);
         let i = N_OBSTACLE_SPHERES - 1;
-        let (nf, ft) = obstacle_contact(
-            depth,
-            rate,
-            edge_v.dot(t),
-            &s.obstacle_law,
-            s,
-            tables,
-            &mut slip[C_OBSTACLE + i],
-            dt,
-            &mut f.elastic,
-        );
-        f.on_chair(edge_w, n * nf + t * ft);
+        let (nf, rate) = if box_clear(edge_p, T::of(0.02), &s.obstacle) {
+            slip[C_OBSTACLE + i] = z;
+            (z, z)
+        } else {
+            let (depth, n) = box_depth(edge_p, T::of(0.02), &s.obstacle);
+            let depth = if s.obstacle_on > z { depth } else { -T::one() };
+            let t = n.perp();
+            let rate = -edge_v.dot(n);
+            let (nf, ft) = obstacle_contact(
+                depth,
+                rate,
+                edge_v.dot(t),
+                &s.obstacle_law,
+                s,
+                tables,
+                &mut slip[C_OBSTACLE + i],
+                dt,
+                &mut f.elastic,
+            );
+            f.on_chair(edge_w, n * nf + t * ft);
+            (nf, rate)
+        };
         rep.obstacle_n[i] = nf;
         rep.obstacle_speed[i] = rate;
         rep.obstacle_part[i] = OBSTACLE_SPHERE_CODES[i];
@@ -1166,7 +1188,8 @@ fn accelerations_at<T: Real>(
 }
 
 /// An occupant contact sphere (centre `pt`, radius `r`) against the
-/// obstacle box: applies the force, returns (N, closing rate).
+/// obstacle box: applies the force, returns (N, closing rate); (0, 0)
+/// without the rest of the work when the sphere is clear of the box.
 #[inline(always)]
 fn obstacle_sphere<T: Real>(
     s: &Setup<T>,
@@ -1176,6 +1199,10 @@ fn obstacle_sphere<T: Real>(
     slip: &mut T,
     f: &mut Forces<T>,
 ) -> (T, T) {
+    if box_clear(pt.p, r, &s.obstacle) {
+        *slip = T::zero();
+        return (T::zero(), T::zero());
+    }
     let (depth, n) = box_depth(pt.p, r, &s.obstacle);
     let depth = if s.obstacle_on > T::zero() {
         depth
