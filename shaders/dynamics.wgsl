@@ -446,11 +446,16 @@ fn cholesky_factor(m_in: array<array<f32, 6>, 6>) -> array<array<f32, 6>, 6> {
 }
 
 // cholesky_solve: x with L Lᵀ x = b for the factor L of cholesky_factor.
+// L[1][0] = +0 (M[1][0] = 0: the translations are decoupled), so its two
+// terms are skipped where the other factor is finite, as in the Rust twin.
 fn cholesky_solve(m: array<array<f32, 6>, 6>, b_in: array<f32, 6>) -> array<f32, 6> {
     var b = b_in;
     for (var i = 0u; i < 6u; i++) {
         var sum = b[i];
         for (var k = 0u; k < i; k++) {
+            if i == 1u && k == 0u && is_finite(b[0]) {
+                continue;
+            }
             sum = sum - m[i][k] * b[k];
         }
         b[i] = sum / m[i][i];
@@ -459,6 +464,9 @@ fn cholesky_solve(m: array<array<f32, 6>, 6>, b_in: array<f32, 6>) -> array<f32,
         let i = 5u - ii;
         var sum = b[i];
         for (var k = i + 1u; k < 6u; k++) {
+            if i == 0u && k == 1u && is_finite(b[1]) {
+                continue;
+            }
             sum = sum - m[k][i] * b[k];
         }
         b[i] = sum / m[i][i];

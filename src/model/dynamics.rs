@@ -613,6 +613,15 @@ fn cholesky_column<T: Real, const N: usize, const J: usize>(m: &mut [[T; N]; N])
 /// Solves `L Lᵀ x = b` in place for the factor L of [`cholesky_factor`]:
 /// forward substitution for rows 0, 1, …, then back substitution for rows
 /// N − 1, …, 0 (unrolled like the factor).
+///
+/// The model's M has M[1][0] = +0 (the x and z translations are decoupled:
+/// their block is m I; folded and pinned systems keep the zero), so
+/// L[1][0] = +0 · (1/L[0][0]) = +0 and its two terms, L[1][0]·y₀ in row 1
+/// and L[1][0]·x₁ in row 0, are ±0 whenever the other factor is finite.
+/// They are skipped then: subtracting ±0 leaves a value that is not −0
+/// unchanged, and the right-hand sides b₀, b₁ (force sums that start from
+/// +0) and y₀ = b₀/L[0][0] are never −0. That takes row 1's dependence on
+/// row 0 (both ways) out of the solve's divide chain.
 #[inline(always)]
 fn cholesky_solve<T: Real, const N: usize>(m: &[[T; N]; N], b: &mut [T; N]) {
     const { assert!(N <= 6) };
@@ -638,6 +647,10 @@ fn forward_row<T: Real, const N: usize, const I: usize>(m: &[[T; N]; N], b: &mut
     }
     let mut s = b[I];
     for k in 0..I {
+        // L[1][0] = +0 (see `cholesky_solve`): nothing to subtract.
+        if I == 1 && k == 0 && b[0].is_finite() {
+            continue;
+        }
         s = s - m[I][k] * b[k];
     }
     b[I] = s / m[I][I];
@@ -651,6 +664,10 @@ fn back_row<T: Real, const N: usize, const I: usize>(m: &[[T; N]; N], b: &mut [T
     }
     let mut s = b[I];
     for k in (I + 1)..N {
+        // L[1][0] = +0 (see `cholesky_solve`): nothing to subtract.
+        if I == 0 && k == 1 && b[1].is_finite() {
+            continue;
+        }
         s = s - m[k][I] * b[k];
     }
     b[I] = s / m[I][I];
