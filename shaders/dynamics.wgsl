@@ -420,7 +420,8 @@ fn joint_torque(theta: f32, omega: f32, k: f32, c: f32, flex: f32, ext: f32, ks:
 }
 
 // cholesky_factor: the Cholesky factor L of the symmetric positive definite
-// m (m = L Lᵀ) in the lower triangle; the upper triangle is m's. Always
+// m (m = L Lᵀ) in the lower triangle, with the reciprocals 1/L[j][j] on the
+// diagonal (the solve multiplies by them); the upper triangle is m's. Always
 // 6×6: the rigid occupant's 3×3 system is padded with an identity block
 // (and its right-hand side with zeros), which leaves its three solutions
 // bit-identical to the Rust twin's 3×3 solve.
@@ -432,8 +433,8 @@ fn cholesky_factor(m_in: array<array<f32, 6>, 6>) -> array<array<f32, 6>, 6> {
             d = d - m[j][k] * m[j][k];
         }
         d = sqrt(max(d, 1e-12));
-        m[j][j] = d;
         let inv = 1.0 / d;
+        m[j][j] = inv;
         for (var i = j + 1u; i < 6u; i++) {
             var sum = m[i][j];
             for (var k = 0u; k < j; k++) {
@@ -448,6 +449,7 @@ fn cholesky_factor(m_in: array<array<f32, 6>, 6>) -> array<array<f32, 6>, 6> {
 // cholesky_solve: x with L Lᵀ x = b for the factor L of cholesky_factor.
 // L[1][0] = +0 (M[1][0] = 0: the translations are decoupled), so its two
 // terms are skipped where the other factor is finite, as in the Rust twin.
+// Each row ends with a multiply by the stored 1/L[i][i].
 fn cholesky_solve(m: array<array<f32, 6>, 6>, b_in: array<f32, 6>) -> array<f32, 6> {
     var b = b_in;
     for (var i = 0u; i < 6u; i++) {
@@ -458,7 +460,7 @@ fn cholesky_solve(m: array<array<f32, 6>, 6>, b_in: array<f32, 6>) -> array<f32,
             }
             sum = sum - m[i][k] * b[k];
         }
-        b[i] = sum / m[i][i];
+        b[i] = sum * m[i][i];
     }
     for (var ii = 0u; ii < 6u; ii++) {
         let i = 5u - ii;
@@ -469,7 +471,7 @@ fn cholesky_solve(m: array<array<f32, 6>, 6>, b_in: array<f32, 6>) -> array<f32,
             }
             sum = sum - m[k][i] * b[k];
         }
-        b[i] = sum / m[i][i];
+        b[i] = sum * m[i][i];
     }
     return b;
 }

@@ -570,8 +570,10 @@ fn joint_torque<T: Real>(theta: T, omega: T, k: T, c: T, flex: T, ext: T, ks: T,
 }
 
 /// Factors the symmetric positive definite `m` in place by Cholesky: its
-/// lower triangle becomes L with m = L Lᵀ (N ≤ 6, as in the WGSL twin). The
-/// upper triangle is left as it was.
+/// lower triangle becomes L with m = L Lᵀ (N ≤ 6, as in the WGSL twin),
+/// except that the diagonal holds the reciprocals 1/L[j][j], which the
+/// factor computes anyway (for the column below) and the solve multiplies
+/// by. The upper triangle is left as it was.
 ///
 /// Column by column with compile-time indices: every loop has a constant
 /// trip count, so the factor unrolls and the matrix stays in registers
@@ -599,8 +601,8 @@ fn cholesky_column<T: Real, const N: usize, const J: usize>(m: &mut [[T; N]; N])
         d = d - m[J][k] * m[J][k];
     }
     let d = d.max(T::of(1e-12)).sqrt();
-    m[J][J] = d;
     let inv = T::one() / d;
+    m[J][J] = inv;
     for i in (J + 1)..N {
         let mut s = m[i][J];
         for k in 0..J {
@@ -622,6 +624,12 @@ fn cholesky_column<T: Real, const N: usize, const J: usize>(m: &mut [[T; N]; N])
 /// unchanged, and the right-hand sides b₀, b₁ (force sums that start from
 /// +0) and y₀ = b₀/L[0][0] are never −0. That takes row 1's dependence on
 /// row 0 (both ways) out of the solve's divide chain.
+///
+/// Each row ends with a multiply by the stored 1/L[i][i] rather than a
+/// divide by L[i][i]: the divides were on the step's critical path (twelve
+/// in a chain). s·(1/d) may differ from s/d in the last bit (relative
+/// difference below 2 ulp), which is the one change of rounding in the
+/// step; the entries of L below the diagonal were always s·(1/d).
 #[inline(always)]
 fn cholesky_solve<T: Real, const N: usize>(m: &[[T; N]; N], b: &mut [T; N]) {
     const { assert!(N <= 6) };
@@ -653,7 +661,7 @@ fn forward_row<T: Real, const N: usize, const I: usize>(m: &[[T; N]; N], b: &mut
         }
         s = s - m[I][k] * b[k];
     }
-    b[I] = s / m[I][I];
+    b[I] = s * m[I][I];
 }
 
 /// Row `I` of the back substitution Lᵀ x = y (nothing when `I ≥ N`).
@@ -670,7 +678,7 @@ fn back_row<T: Real, const N: usize, const I: usize>(m: &[[T; N]; N], b: &mut [T
         }
         s = s - m[k][I] * b[k];
     }
-    b[I] = s / m[I][I];
+    b[I] = s * m[I][I];
 }
 
 /// CG of each segment as an occupant point (position, velocity, Jacobian).
