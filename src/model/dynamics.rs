@@ -1322,6 +1322,11 @@ pub fn step<T: Real>(s: &Setup<T>, st: &mut CrashState<T>, tables: &Tables<T>) -
 /// [`step`] given the state's [`Trig`]. The scenario loop keeps the new
 /// state's `Trig::of` for the tracker and the next step, so each state's
 /// angles are turned into (cos, sin) once.
+///
+/// Always inlined: in the scenario loop most of the report (the contact
+/// force breakdown, the elastic energy) is never read, and inlined, the
+/// work that only feeds it is dropped (while settling, all of it).
+#[inline(always)]
 pub fn step_at<T: Real>(
     s: &Setup<T>,
     st: &mut CrashState<T>,
