@@ -82,6 +82,28 @@ struct OccPoint {
     w2: vec2<f32>,
 }
 
+// Trig: (cos, sin) of the four segment angles and the chair pitch of `st`,
+// computed once per state and shared by the step and the tracker.
+struct Trig {
+    occ: array<vec2<f32>, 4>,
+    chair: vec2<f32>,
+}
+
+// Trig::of the private state `st`.
+fn trig_of() -> Trig {
+    let q = st.occ_q;
+    let pitch = st.chair_q[2];
+    return Trig(
+        array<vec2<f32>, 4>(
+            vec2<f32>(cos(q[2]), sin(q[2])),
+            vec2<f32>(cos(q[3]), sin(q[3])),
+            vec2<f32>(cos(q[4]), sin(q[4])),
+            vec2<f32>(cos(q[5]), sin(q[5])),
+        ),
+        vec2<f32>(cos(pitch), sin(pitch)),
+    );
+}
+
 struct OccFrame {
     hip: vec2<f32>,
     hip_v: vec2<f32>,
@@ -92,15 +114,10 @@ struct OccFrame {
     knee: vec2<f32>,
 }
 
-// OccFrame::new.
-fn occ_frame(q: array<f32, 6>, v: array<f32, 6>) -> OccFrame {
+// OccFrame::new, from (cos, sin) of the segment angles.
+fn occ_frame(q: array<f32, 6>, v: array<f32, 6>, cs: array<vec2<f32>, 4>) -> OccFrame {
     var fr: OccFrame;
-    fr.cs = array<vec2<f32>, 4>(
-        vec2<f32>(cos(q[2]), sin(q[2])),
-        vec2<f32>(cos(q[3]), sin(q[3])),
-        vec2<f32>(cos(q[4]), sin(q[4])),
-        vec2<f32>(cos(q[5]), sin(q[5])),
-    );
+    fr.cs = cs;
     fr.hip = vec2<f32>(q[0], q[1]);
     fr.hip_v = vec2<f32>(v[0], v[1]);
     fr.neck = rot(s.neck, fr.cs[TORSO].x, fr.cs[TORSO].y);
@@ -338,6 +355,16 @@ fn box_depth(c: vec2<f32>, r: f32, b: ObstacleBox) -> BoxHit {
     return BoxHit(r + faces[best], normals[best]);
 }
 
+// box_clear: whether a sphere is certainly clear of the box (squared
+// distance of its centre above (1.01 r)², and finite): its contact would add
+// nothing, so the caller skips it.
+fn box_clear(c: vec2<f32>, r: f32, b: ObstacleBox) -> bool {
+    let q = vec2<f32>(min(max(c.x, b.x0), b.x1), min(max(c.y, b.z0), b.z1));
+    let d = c - q;
+    let d2 = dot2(d, d);
+    return d2 > r * r * 1.0201 && is_finite(d2);
+}
+
 fn law_deflection_m(k: u32) -> f32 {
     return tables[2u * globals.n_pulse + k];
 }
@@ -392,21 +419,22 @@ fn joint_torque(theta: f32, omega: f32, k: f32, c: f32, flex: f32, ext: f32, ks:
     return tau;
 }
 
-// Solves the symmetric positive definite m x = b by Cholesky; returns x.
-// Always 6×6: the rigid occupant's 3×3 system is padded with an identity
-// block and a zero right-hand side, which leaves its three solutions
+// cholesky_factor: the Cholesky factor L of the symmetric positive definite
+// m (m = L Lᵀ) in the lower triangle, with the reciprocals 1/L[j][j] on the
+// diagonal (the solve multiplies by them); the upper triangle is m's. Always
+// 6×6: the rigid occupant's 3×3 system is padded with an identity block
+// (and its right-hand side with zeros), which leaves its three solutions
 // bit-identical to the Rust twin's 3×3 solve.
-fn cholesky_solve(m_in: array<array<f32, 6>, 6>, b_in: array<f32, 6>) -> array<f32, 6> {
+fn cholesky_factor(m_in: array<array<f32, 6>, 6>) -> array<array<f32, 6>, 6> {
     var m = m_in;
-    var b = b_in;
     for (var j = 0u; j < 6u; j++) {
         var d = m[j][j];
         for (var k = 0u; k < j; k++) {
             d = d - m[j][k] * m[j][k];
         }
         d = sqrt(max(d, 1e-12));
-        m[j][j] = d;
         let inv = 1.0 / d;
+        m[j][j] = inv;
         for (var i = j + 1u; i < 6u; i++) {
             var sum = m[i][j];
             for (var k = 0u; k < j; k++) {
@@ -415,30 +443,54 @@ fn cholesky_solve(m_in: array<array<f32, 6>, 6>, b_in: array<f32, 6>) -> array<f
             m[i][j] = sum * inv;
         }
     }
+    return m;
+}
+
+// cholesky_solve: x with L Lᵀ x = b for the factor L of cholesky_factor.
+// L[1][0] = +0 (M[1][0] = 0: the translations are decoupled), so its two
+// terms are skipped where the other factor is finite, as in the Rust twin.
+// Each row ends with a multiply by the stored 1/L[i][i].
+fn cholesky_solve(m: array<array<f32, 6>, 6>, b_in: array<f32, 6>) -> array<f32, 6> {
+    var b = b_in;
     for (var i = 0u; i < 6u; i++) {
         var sum = b[i];
         for (var k = 0u; k < i; k++) {
+            if i == 1u && k == 0u && is_finite(b[0]) {
+                continue;
+            }
             sum = sum - m[i][k] * b[k];
         }
-        b[i] = sum / m[i][i];
+        b[i] = sum * m[i][i];
     }
     for (var ii = 0u; ii < 6u; ii++) {
         let i = 5u - ii;
         var sum = b[i];
         for (var k = i + 1u; k < 6u; k++) {
+            if i == 0u && k == 1u && is_finite(b[1]) {
+                continue;
+            }
             sum = sum - m[k][i] * b[k];
         }
-        b[i] = sum / m[i][i];
+        b[i] = sum * m[i][i];
     }
     return b;
 }
 
-// The occupant mass matrix at (q, v); adds the velocity-product and body
-// load forces (load per unit mass `b`) into `q_force`.
-fn occupant_inertia(fr: OccFrame, b: vec2<f32>, q_force: ptr<function, array<f32, 6>>) -> array<array<f32, 6>, 6> {
+// segment_cgs: the CG of each segment as an occupant point.
+fn segment_cgs(fr: OccFrame) -> array<OccPoint, 4> {
+    return array<OccPoint, 4>(
+        point(fr, PELVIS, s.cg[PELVIS]),
+        point(fr, TORSO, s.cg[TORSO]),
+        point(fr, HEAD, s.cg[HEAD]),
+        point(fr, SHANK, s.cg[SHANK]),
+    );
+}
+
+// The occupant mass matrix at q from the segment CG Jacobians `cgs`.
+fn occupant_inertia(cgs: array<OccPoint, 4>) -> array<array<f32, 6>, 6> {
     var m: array<array<f32, 6>, 6>;
     for (var seg = 0u; seg < 4u; seg++) {
-        let pt = point(fr, seg, s.cg[seg]);
+        let pt = cgs[seg];
         let ms = s.seg_mass[seg];
         let ca = array<u32, 2>(pt.a1, pt.a2);
         let cw = array<vec2<f32>, 2>(pt.w1, pt.w2);
@@ -455,6 +507,21 @@ fn occupant_inertia(fr: OccFrame, b: vec2<f32>, q_force: ptr<function, array<f32
             }
         }
         m[seg + 2u][seg + 2u] = m[seg + 2u][seg + 2u] + s.seg_inertia[seg];
+    }
+    for (var i = 0u; i < 6u; i++) {
+        for (var j = 0u; j < i; j++) {
+            m[i][j] = m[j][i];
+        }
+    }
+    return m;
+}
+
+// occupant_loads: adds the velocity-product and body-load forces (load per
+// unit mass `b`) into `q_force`.
+fn occupant_loads(fr: OccFrame, cgs: array<OccPoint, 4>, b: vec2<f32>, q_force: ptr<function, array<f32, 6>>) {
+    for (var seg = 0u; seg < 4u; seg++) {
+        let pt = cgs[seg];
+        let ms = s.seg_mass[seg];
         // Centripetal acceleration of the CG (r = −perp(w)).
         let w1r = vec2<f32>(-pt.w1.y, pt.w1.x);
         let w2r = vec2<f32>(-pt.w2.y, pt.w2.x);
@@ -467,12 +534,6 @@ fn occupant_inertia(fr: OccFrame, b: vec2<f32>, q_force: ptr<function, array<f32
         (*q_force)[pt.a1] = (*q_force)[pt.a1] + dot2(pt.w1, load);
         (*q_force)[pt.a2] = (*q_force)[pt.a2] + dot2(pt.w2, load);
     }
-    for (var i = 0u; i < 6u; i++) {
-        for (var j = 0u; j < i; j++) {
-            m[i][j] = m[j][i];
-        }
-    }
-    return m;
 }
 
 // Body load per unit mass at time t (model frame, m/s²) and the pulse.
@@ -515,16 +576,42 @@ fn chair_floor(ch: ChairFrame, r: vec2<f32>, law: ContactLaw, slot: u32) -> vec2
 
 // Forces and accelerations at the current state `st`.
 fn accelerations() -> StepReport {
+    return accelerations_at(trig_of());
+}
+
+// accelerations_at: accelerations given the state's Trig.
+fn accelerations_at(trig: Trig) -> StepReport {
     let load = body_load(st.time_s);
     let b = load.b;
-    let fr = occ_frame(st.occ_q, st.occ_v);
+    let fr = occ_frame(st.occ_q, st.occ_v, trig.occ);
     let chair = ChairFrame(
         vec2<f32>(st.chair_q[0], st.chair_q[1]),
         vec2<f32>(st.chair_v[0], st.chair_v[1]),
         st.chair_v[2],
-        cos(st.chair_q[2]),
-        sin(st.chair_q[2]),
+        trig.chair.x,
+        trig.chair.y,
     );
+
+    // --- Mass matrix, factored first (it depends on the posture alone). ---
+    let cgs = segment_cgs(fr);
+    let m = occupant_inertia(cgs);
+    var l: array<array<f32, 6>, 6>;
+    if s.rigid {
+        // Fold the four angles into one (Tᵀ M T), padded to 6×6.
+        var mr: array<array<f32, 6>, 6>;
+        for (var i = 0u; i < 6u; i++) {
+            for (var j = 0u; j < 6u; j++) {
+                mr[min(i, 2u)][min(j, 2u)] = mr[min(i, 2u)][min(j, 2u)] + m[i][j];
+            }
+        }
+        mr[3][3] = 1.0;
+        mr[4][4] = 1.0;
+        mr[5][5] = 1.0;
+        l = cholesky_factor(mr);
+    } else {
+        l = cholesky_factor(m);
+    }
+
     forces = Forces();
     var rep: StepReport;
     rep.pulse_mps2 = load.pulse;
@@ -609,6 +696,13 @@ fn accelerations() -> StepReport {
     let occ_radii = array<f32, 5>(s.radius_head, s.radius_chest, s.radius_chest, s.radius_knee, s.radius_toe);
     for (var i = 0u; i < 5u; i++) {
         let pt = occ_parts[i];
+        rep.obstacle_part[i] = obstacle_sphere_code(i);
+        if box_clear(pt.p, occ_radii[i], s.obstacle) {
+            st.slip[C_OBSTACLE + i] = 0.0;
+            rep.obstacle_n[i] = 0.0;
+            rep.obstacle_speed[i] = 0.0;
+            continue;
+        }
         let hit = box_depth(pt.p, occ_radii[i], s.obstacle);
         let depth = select(-1.0, hit.depth, s.obstacle_on > 0.0);
         let n = hit.normal;
@@ -618,21 +712,26 @@ fn accelerations() -> StepReport {
         on_occ(pt, n * nf.x + t * nf.y);
         rep.obstacle_n[i] = nf.x;
         rep.obstacle_speed[i] = rate;
-        rep.obstacle_part[i] = obstacle_sphere_code(i);
     }
     {
         let e = chair_point(chair, s.plate_edge);
-        let hit = box_depth(e.p, 0.02, s.obstacle);
-        let depth = select(-1.0, hit.depth, s.obstacle_on > 0.0);
-        let n = hit.normal;
-        let t = perp(n);
-        let rate = -dot2(e.v, n);
         let i = N_OBSTACLE_SPHERES - 1u;
-        let nf = obstacle_contact(depth, rate, dot2(e.v, t), s.obstacle_law, C_OBSTACLE + i);
-        on_chair(e.w, n * nf.x + t * nf.y);
-        rep.obstacle_n[i] = nf.x;
-        rep.obstacle_speed[i] = rate;
         rep.obstacle_part[i] = obstacle_sphere_code(i);
+        if box_clear(e.p, 0.02, s.obstacle) {
+            st.slip[C_OBSTACLE + i] = 0.0;
+            rep.obstacle_n[i] = 0.0;
+            rep.obstacle_speed[i] = 0.0;
+        } else {
+            let hit = box_depth(e.p, 0.02, s.obstacle);
+            let depth = select(-1.0, hit.depth, s.obstacle_on > 0.0);
+            let n = hit.normal;
+            let t = perp(n);
+            let rate = -dot2(e.v, n);
+            let nf = obstacle_contact(depth, rate, dot2(e.v, t), s.obstacle_law, C_OBSTACLE + i);
+            on_chair(e.w, n * nf.x + t * nf.y);
+            rep.obstacle_n[i] = nf.x;
+            rep.obstacle_speed[i] = rate;
+        }
     }
     // The box's near-face edges against the front of the torso.
     let corners = array<vec2<f32>, 2>(
@@ -714,24 +813,16 @@ fn accelerations() -> StepReport {
 
     // --- Solve. ---
     var qf = forces.occ;
-    let m = occupant_inertia(fr, b, &qf);
+    occupant_loads(fr, cgs, b, &qf);
     if s.rigid {
-        // Fold the four angles into one (Tᵀ M T), padded to 6×6.
-        var mr: array<array<f32, 6>, 6>;
         var br: array<f32, 6>;
         for (var i = 0u; i < 6u; i++) {
             br[min(i, 2u)] = br[min(i, 2u)] + qf[i];
-            for (var j = 0u; j < 6u; j++) {
-                mr[min(i, 2u)][min(j, 2u)] = mr[min(i, 2u)][min(j, 2u)] + m[i][j];
-            }
         }
-        mr[3][3] = 1.0;
-        mr[4][4] = 1.0;
-        mr[5][5] = 1.0;
-        let x = cholesky_solve(mr, br);
+        let x = cholesky_solve(l, br);
         rep.occ_acc = array<f32, 6>(x[0], x[1], x[2], x[2], x[2], x[2]);
     } else {
-        rep.occ_acc = cholesky_solve(m, qf);
+        rep.occ_acc = cholesky_solve(l, qf);
     }
     let free = s.chair_free;
     rep.chair_acc = array<f32, 3>(
@@ -745,7 +836,13 @@ fn accelerations() -> StepReport {
 // Advances `st` by one step (semi-implicit Euler; velocity decay while
 // settling).
 fn step() -> StepReport {
-    let rep = accelerations();
+    return step_at(trig_of());
+}
+
+// step_at: step given the state's Trig (run_setup keeps the new state's
+// trig_of for the tracker and the next step).
+fn step_at(trig: Trig) -> StepReport {
+    let rep = accelerations_at(trig);
     let dt = s.dt;
     var decay = 1.0;
     if st.time_s < 0.0 {

@@ -122,7 +122,9 @@ pub struct StepReport<T> {
     pub lap_belt_n: T,
     pub shoulder_belt_n: T,
     pub tiedown_n: T,
-    /// Normal force and approach speed (positive closing) of each obstacle contact.
+    /// Normal force and approach speed (positive closing) of each obstacle
+    /// contact; the speed is that of a part in contact or near it (0 for a
+    /// sphere clear of the box).
     pub obstacle_n: [T; N_OBSTACLE_PARTS],
     pub obstacle_speed: [T; N_OBSTACLE_PARTS],
     /// `CONTACT_PARTS` code of each obstacle contact this step.
@@ -157,6 +159,32 @@ struct OccPoint<T> {
     w2: V2<T>,
 }
 
+/// (cos, sin) of the angles a state turns its bodies by: the four segment
+/// angles (pelvis, torso, head, shank) and the chair pitch. Computed once
+/// per state: the step and the outcome tracker share them.
+#[derive(Clone, Copy, Debug)]
+pub struct Trig<T> {
+    pub occ: [(T, T); 4],
+    pub chair: (T, T),
+}
+
+impl<T: Real> Trig<T> {
+    #[inline(always)]
+    pub fn of(st: &CrashState<T>) -> Self {
+        let q = &st.occ_q;
+        let pitch = st.chair_q[2];
+        Trig {
+            occ: [
+                (q[2].cos(), q[2].sin()),
+                (q[3].cos(), q[3].sin()),
+                (q[4].cos(), q[4].sin()),
+                (q[5].cos(), q[5].sin()),
+            ],
+            chair: (pitch.cos(), pitch.sin()),
+        }
+    }
+}
+
 /// Per-step kinematics of the occupant: rotated joint offsets and the hip.
 struct OccFrame<T> {
     hip: V2<T>,
@@ -169,13 +197,9 @@ struct OccFrame<T> {
 }
 
 impl<T: Real> OccFrame<T> {
-    fn new(s: &Setup<T>, q: &[T; 6], v: &[T; 6]) -> Self {
-        let cs = [
-            (q[2].cos(), q[2].sin()),
-            (q[3].cos(), q[3].sin()),
-            (q[4].cos(), q[4].sin()),
-            (q[5].cos(), q[5].sin()),
-        ];
+    /// From the state's coordinates and (cos, sin) of its segment angles.
+    #[inline(always)]
+    fn new(s: &Setup<T>, q: &[T; 6], v: &[T; 6], cs: [(T, T); 4]) -> Self {
         OccFrame {
             hip: v2(q[0], q[1]),
             hip_v: v2(v[0], v[1]),
@@ -473,6 +497,20 @@ fn box_depth<T: Real>(c: V2<T>, r: T, b: &ObstacleBox<T>) -> (T, V2<T>) {
     (r + faces[best], normals[best])
 }
 
+/// Whether a sphere (centre `c`, radius `r`) is certainly clear of the box:
+/// the squared distance of its centre from the box exceeds (1.01 r)², so
+/// [`box_depth`] would give a depth r − |d| ≤ 0 (√ is correctly rounded
+/// and monotone, and the margin covers the rounding of r²), and it is
+/// finite, so that depth's contact adds exactly nothing: a zero force along
+/// a finite normal on a finite lever.
+#[inline(always)]
+fn box_clear<T: Real>(c: V2<T>, r: T, b: &ObstacleBox<T>) -> bool {
+    let q = v2(c.x.max(b.x0).min(b.x1), c.z.max(b.z0).min(b.z1));
+    let d = c - q;
+    let d2 = d.dot(d);
+    d2 > r * r * T::of(1.0201) && d2 < T::infinity()
+}
+
 /// Force–deflection law: linear, or the tabulated CSV law (linear
 /// interpolation, extrapolated with the last slope).
 #[inline(always)]
@@ -531,87 +569,141 @@ fn joint_torque<T: Real>(theta: T, omega: T, k: T, c: T, flex: T, ext: T, ks: T,
     (tau, e)
 }
 
-/// Solves the symmetric positive definite system `m x = b` in place by
-/// Cholesky (N ≤ 6; fixed loops, no allocation, as in the WGSL twin).
+/// Factors the symmetric positive definite `m` in place by Cholesky: its
+/// lower triangle becomes L with m = L Lᵀ (N ≤ 6, as in the WGSL twin),
+/// except that the diagonal holds the reciprocals 1/L[j][j], which the
+/// factor computes anyway (for the column below) and the solve multiplies
+/// by. The upper triangle is left as it was.
+///
+/// Column by column with compile-time indices: every loop has a constant
+/// trip count, so the factor unrolls and the matrix stays in registers
+/// (a loop over a runtime `j` kept it in memory). The arithmetic and its
+/// order are the plain `for j in 0..N` loop's.
 #[inline(always)]
-fn cholesky_solve<T: Real, const N: usize>(m: &mut [[T; N]; N], b: &mut [T; N]) {
-    for j in 0..N {
-        let mut d = m[j][j];
-        for k in 0..j {
-            d = d - m[j][k] * m[j][k];
-        }
-        let d = d.max(T::of(1e-12)).sqrt();
-        m[j][j] = d;
-        let inv = T::one() / d;
-        for i in (j + 1)..N {
-            let mut s = m[i][j];
-            for k in 0..j {
-                s = s - m[i][k] * m[j][k];
-            }
-            m[i][j] = s * inv;
-        }
+fn cholesky_factor<T: Real, const N: usize>(m: &mut [[T; N]; N]) {
+    const { assert!(N <= 6) };
+    cholesky_column::<T, N, 0>(m);
+    cholesky_column::<T, N, 1>(m);
+    cholesky_column::<T, N, 2>(m);
+    cholesky_column::<T, N, 3>(m);
+    cholesky_column::<T, N, 4>(m);
+    cholesky_column::<T, N, 5>(m);
+}
+
+/// Column `J` of [`cholesky_factor`] (nothing when `J ≥ N`).
+#[inline(always)]
+fn cholesky_column<T: Real, const N: usize, const J: usize>(m: &mut [[T; N]; N]) {
+    if J >= N {
+        return;
     }
-    for i in 0..N {
-        let mut s = b[i];
-        for k in 0..i {
-            s = s - m[i][k] * b[k];
-        }
-        b[i] = s / m[i][i];
+    let mut d = m[J][J];
+    for k in 0..J {
+        d = d - m[J][k] * m[J][k];
     }
-    for i in (0..N).rev() {
-        let mut s = b[i];
-        for k in (i + 1)..N {
-            s = s - m[k][i] * b[k];
+    let d = d.max(T::of(1e-12)).sqrt();
+    let inv = T::one() / d;
+    m[J][J] = inv;
+    for i in (J + 1)..N {
+        let mut s = m[i][J];
+        for k in 0..J {
+            s = s - m[i][k] * m[J][k];
         }
-        b[i] = s / m[i][i];
+        m[i][J] = s * inv;
     }
 }
 
-/// The occupant mass matrix and velocity-product forces at (q, v), plus the
-/// body-load forces for load per unit mass `b` (gravity + crash pulse).
-/// Returns M and adds into `q_force`.
-fn occupant_inertia<T: Real>(
-    s: &Setup<T>,
-    fr: &OccFrame<T>,
-    b: V2<T>,
-    q_force: &mut [T; 6],
-) -> [[T; 6]; 6] {
-    let z = T::zero();
-    let mut m = [[z; 6]; 6];
-    // CG Jacobian of each segment as an OccPoint (translation + levers).
-    let cgs = [
+/// Solves `L Lᵀ x = b` in place for the factor L of [`cholesky_factor`]:
+/// forward substitution for rows 0, 1, …, then back substitution for rows
+/// N − 1, …, 0 (unrolled like the factor).
+///
+/// The model's M has M[1][0] = +0 (the x and z translations are decoupled:
+/// their block is m I; folded and pinned systems keep the zero), so
+/// L[1][0] = +0 · (1/L[0][0]) = +0 and its two terms, L[1][0]·y₀ in row 1
+/// and L[1][0]·x₁ in row 0, are ±0 whenever the other factor is finite.
+/// They are skipped then: subtracting ±0 leaves a value that is not −0
+/// unchanged, and the right-hand sides b₀, b₁ (force sums that start from
+/// +0) and y₀ = b₀/L[0][0] are never −0. That takes row 1's dependence on
+/// row 0 (both ways) out of the solve's divide chain.
+///
+/// Each row ends with a multiply by the stored 1/L[i][i] rather than a
+/// divide by L[i][i]: the divides were on the step's critical path (twelve
+/// in a chain). s·(1/d) may differ from s/d in the last bit (relative
+/// difference below 2 ulp), which is the one change of rounding in the
+/// step; the entries of L below the diagonal were always s·(1/d).
+#[inline(always)]
+fn cholesky_solve<T: Real, const N: usize>(m: &[[T; N]; N], b: &mut [T; N]) {
+    const { assert!(N <= 6) };
+    forward_row::<T, N, 0>(m, b);
+    forward_row::<T, N, 1>(m, b);
+    forward_row::<T, N, 2>(m, b);
+    forward_row::<T, N, 3>(m, b);
+    forward_row::<T, N, 4>(m, b);
+    forward_row::<T, N, 5>(m, b);
+    back_row::<T, N, 5>(m, b);
+    back_row::<T, N, 4>(m, b);
+    back_row::<T, N, 3>(m, b);
+    back_row::<T, N, 2>(m, b);
+    back_row::<T, N, 1>(m, b);
+    back_row::<T, N, 0>(m, b);
+}
+
+/// Row `I` of the forward substitution L y = b (nothing when `I ≥ N`).
+#[inline(always)]
+fn forward_row<T: Real, const N: usize, const I: usize>(m: &[[T; N]; N], b: &mut [T; N]) {
+    if I >= N {
+        return;
+    }
+    let mut s = b[I];
+    for k in 0..I {
+        // L[1][0] = +0 (see `cholesky_solve`): nothing to subtract.
+        if I == 1 && k == 0 && b[0].is_finite() {
+            continue;
+        }
+        s = s - m[I][k] * b[k];
+    }
+    b[I] = s * m[I][I];
+}
+
+/// Row `I` of the back substitution Lᵀ x = y (nothing when `I ≥ N`).
+#[inline(always)]
+fn back_row<T: Real, const N: usize, const I: usize>(m: &[[T; N]; N], b: &mut [T; N]) {
+    if I >= N {
+        return;
+    }
+    let mut s = b[I];
+    for k in (I + 1)..N {
+        // L[1][0] = +0 (see `cholesky_solve`): nothing to subtract.
+        if I == 0 && k == 1 && b[1].is_finite() {
+            continue;
+        }
+        s = s - m[k][I] * b[k];
+    }
+    b[I] = s * m[I][I];
+}
+
+/// CG of each segment as an occupant point (position, velocity, Jacobian).
+#[inline(always)]
+fn segment_cgs<T: Real>(s: &Setup<T>, fr: &OccFrame<T>) -> [OccPoint<T>; 4] {
+    [
         fr.point(PELVIS, s.cg[PELVIS]),
         fr.point(TORSO, s.cg[TORSO]),
         fr.point(HEAD, s.cg[HEAD]),
         fr.point(SHANK, s.cg[SHANK]),
-    ];
-    for seg in 0..4 {
-        let pt = &cgs[seg];
-        let ms = s.seg_mass[seg];
-        let cols = [(pt.a1, pt.w1), (pt.a2, pt.w2)];
-        m[0][0] = m[0][0] + ms;
-        m[1][1] = m[1][1] + ms;
-        for &(a, w) in &cols {
-            m[0][a] = m[0][a] + ms * w.x;
-            m[1][a] = m[1][a] + ms * w.z;
-            for &(a2, w2) in &cols {
-                m[a][a2] = m[a][a2] + ms * w.dot(w2);
-            }
-        }
-        m[seg + 2][seg + 2] = m[seg + 2][seg + 2] + s.seg_inertia[seg];
-        // Centripetal acceleration of the CG: −Σ ω² r over the chain's arms
-        // (the lever w is perp(r), so r = −perp(w)).
-        let w1r = v2(-pt.w1.z, pt.w1.x);
-        let w2r = v2(-pt.w2.z, pt.w2.x);
-        let o1 = fr.omega[pt.a1 - 2];
-        let o2 = fr.omega[pt.a2 - 2];
-        let centripetal = (w1r * (o1 * o1) + w2r * (o2 * o2)) * (-T::one());
-        let load = (b - centripetal) * ms;
-        q_force[0] = q_force[0] + load.x;
-        q_force[1] = q_force[1] + load.z;
-        q_force[pt.a1] = q_force[pt.a1] + pt.w1.dot(load);
-        q_force[pt.a2] = q_force[pt.a2] + pt.w2.dot(load);
-    }
+    ]
+}
+
+/// The occupant mass matrix at q, M = Σ m Jᵀ J + Σ I eeᵀ, from the segment
+/// CG Jacobians `cgs` ([`segment_cgs`]).
+#[inline(always)]
+fn occupant_inertia<T: Real>(s: &Setup<T>, cgs: &[OccPoint<T>; 4]) -> [[T; 6]; 6] {
+    let z = T::zero();
+    let mut m = [[z; 6]; 6];
+    // Segment by segment in order, each a call with a constant `seg`: the
+    // column indices are then constants and M stays in registers.
+    segment_inertia(s, PELVIS, &cgs[PELVIS], &mut m);
+    segment_inertia(s, TORSO, &cgs[TORSO], &mut m);
+    segment_inertia(s, HEAD, &cgs[HEAD], &mut m);
+    segment_inertia(s, SHANK, &cgs[SHANK], &mut m);
     for i in 0..6 {
         for j in 0..i {
             m[i][j] = m[j][i];
@@ -619,6 +711,65 @@ fn occupant_inertia<T: Real>(
     }
     // The angle block was filled symmetrically above; this mirrors rows 0–1.
     m
+}
+
+/// Segment `seg`'s term of [`occupant_inertia`]: m Jᵀ J + I eeᵀ.
+#[inline(always)]
+fn segment_inertia<T: Real>(s: &Setup<T>, seg: usize, pt: &OccPoint<T>, m: &mut [[T; 6]; 6]) {
+    let ms = s.seg_mass[seg];
+    let cols = [(pt.a1, pt.w1), (pt.a2, pt.w2)];
+    m[0][0] = m[0][0] + ms;
+    m[1][1] = m[1][1] + ms;
+    for &(a, w) in &cols {
+        m[0][a] = m[0][a] + ms * w.x;
+        m[1][a] = m[1][a] + ms * w.z;
+        for &(a2, w2) in &cols {
+            m[a][a2] = m[a][a2] + ms * w.dot(w2);
+        }
+    }
+    m[seg + 2][seg + 2] = m[seg + 2][seg + 2] + s.seg_inertia[seg];
+}
+
+/// Adds the velocity-product forces at (q, v) and the body-load forces for
+/// load per unit mass `b` (gravity + crash pulse) into `q_force`.
+#[inline(always)]
+fn occupant_loads<T: Real>(
+    s: &Setup<T>,
+    fr: &OccFrame<T>,
+    cgs: &[OccPoint<T>; 4],
+    b: V2<T>,
+    q_force: &mut [T; 6],
+) {
+    // In segment order, unrolled like `occupant_inertia`.
+    segment_load(s, fr, PELVIS, &cgs[PELVIS], b, q_force);
+    segment_load(s, fr, TORSO, &cgs[TORSO], b, q_force);
+    segment_load(s, fr, HEAD, &cgs[HEAD], b, q_force);
+    segment_load(s, fr, SHANK, &cgs[SHANK], b, q_force);
+}
+
+/// Segment `seg`'s term of [`occupant_loads`].
+#[inline(always)]
+fn segment_load<T: Real>(
+    s: &Setup<T>,
+    fr: &OccFrame<T>,
+    seg: usize,
+    pt: &OccPoint<T>,
+    b: V2<T>,
+    q_force: &mut [T; 6],
+) {
+    let ms = s.seg_mass[seg];
+    // Centripetal acceleration of the CG: −Σ ω² r over the chain's arms
+    // (the lever w is perp(r), so r = −perp(w)).
+    let w1r = v2(-pt.w1.z, pt.w1.x);
+    let w2r = v2(-pt.w2.z, pt.w2.x);
+    let o1 = fr.omega[pt.a1 - 2];
+    let o2 = fr.omega[pt.a2 - 2];
+    let centripetal = (w1r * (o1 * o1) + w2r * (o2 * o2)) * (-T::one());
+    let load = (b - centripetal) * ms;
+    q_force[0] = q_force[0] + load.x;
+    q_force[1] = q_force[1] + load.z;
+    q_force[pt.a1] = q_force[pt.a1] + pt.w1.dot(load);
+    q_force[pt.a2] = q_force[pt.a2] + pt.w2.dot(load);
 }
 
 /// One scenario's body load per unit mass at time `t` (model frame, m/s²),
@@ -639,17 +790,57 @@ pub fn accelerations<T: Real>(
     st: &mut CrashState<T>,
     tables: &Tables<T>,
 ) -> StepReport<T> {
+    let trig = Trig::of(st);
+    accelerations_at(s, st, tables, &trig)
+}
+
+/// [`accelerations`] given the state's [`Trig`].
+#[inline(always)]
+fn accelerations_at<T: Real>(
+    s: &Setup<T>,
+    st: &mut CrashState<T>,
+    tables: &Tables<T>,
+    trig: &Trig<T>,
+) -> StepReport<T> {
     let z = T::zero();
     let dt = s.dt;
     let (b, pulse) = body_load(s, st.time_s, tables);
-    let fr = OccFrame::new(s, &st.occ_q, &st.occ_v);
+    let fr = OccFrame::new(s, &st.occ_q, &st.occ_v, trig.occ);
     let chair = ChairFrame {
         cg: v2(st.chair_q[0], st.chair_q[1]),
         v: v2(st.chair_v[0], st.chair_v[1]),
         omega: st.chair_v[2],
-        c: st.chair_q[2].cos(),
-        s: st.chair_q[2].sin(),
+        c: trig.chair.0,
+        s: trig.chair.1,
     };
+
+    // --- Mass matrix, factored first. It depends on the posture alone, so
+    // its sqrt/divide chain overlaps the contact evaluation below instead of
+    // waiting for it (the same arithmetic as factoring after the contacts).
+    let cgs = segment_cgs(s, &fr);
+    let mut m = occupant_inertia(s, &cgs);
+    for i in 0..6 {
+        if s.occ_free[i] <= z {
+            for j in 0..6 {
+                m[i][j] = z;
+                m[j][i] = z;
+            }
+            m[i][i] = T::one();
+        }
+    }
+    let fold = |i: usize| i.min(2);
+    let mut mr = [[z; 3]; 3];
+    if s.rigid {
+        for i in 0..6 {
+            for j in 0..6 {
+                mr[fold(i)][fold(j)] = mr[fold(i)][fold(j)] + m[i][j];
+            }
+        }
+        cholesky_factor(&mut mr);
+    } else {
+        cholesky_factor(&mut m);
+    }
+
     let mut f = Forces {
         occ: [z; 6],
         chair: [z; 3],
@@ -661,7 +852,6 @@ pub fn accelerations<T: Real>(
     };
     let slip = &mut st.slip;
     let up = v2(z, T::one());
-    let fwd = v2(T::one(), z);
 
     // --- Wheelchair on the floor: tyres, and frame strikes. ---
     let chair_floor =
@@ -756,22 +946,29 @@ pub fn accelerations<T: Real>(
     rep.seat_friction_n = h1.friction + h2.friction;
     rep.seat_force = h1.force + h2.force;
     rep.ischial_along_seat = h1.along;
-    for (r, seg, slot) in [
-        (s.pelvis_back, PELVIS, C_BACK_PELVIS),
-        (s.lumbar, TORSO, C_BACK_LUMBAR),
-        (s.upper_back, TORSO, C_BACK_UPPER),
-    ] {
-        let pt = fr.point(seg, r);
-        let h = chair_surface_contact(
-            &chair,
-            &s.back,
-            &pt,
-            &s.back_law,
-            T::one(),
-            &mut slip[slot],
-            dt,
-            &mut f,
-        );
+    // The three back contacts in order, written out: constant segment and
+    // slot indices keep the force accumulators in registers (a loop over
+    // them made the indices runtime values, which kept them in memory).
+    macro_rules! back {
+        ($seg:expr, $r:expr, $slot:expr) => {
+            chair_surface_contact(
+                &chair,
+                &s.back,
+                &fr.point($seg, $r),
+                &s.back_law,
+                T::one(),
+                &mut slip[$slot],
+                dt,
+                &mut f,
+            )
+        };
+    }
+    let hits = [
+        back!(PELVIS, s.pelvis_back, C_BACK_PELVIS),
+        back!(TORSO, s.lumbar, C_BACK_LUMBAR),
+        back!(TORSO, s.upper_back, C_BACK_UPPER),
+    ];
+    for h in &hits {
         rep.back_normal_n = rep.back_normal_n + h.normal;
         rep.back_force += h.force;
     }
@@ -833,57 +1030,50 @@ pub fn accelerations<T: Real>(
     let abdomen = fr.point(TORSO, s.abdomen);
     let knee = fr.point(SHANK, V2::zero());
     let toe = fr.point(SHANK, s.toe);
-    let occ_parts = [
-        (head, s.radius_head),
-        (chest, s.radius_chest),
-        (abdomen, s.radius_chest),
-        (knee, s.radius_knee),
-        (toe, s.radius_toe),
-    ];
-    for (i, (pt, r)) in occ_parts.iter().enumerate() {
-        let (depth, n) = box_depth(pt.p, *r, &s.obstacle);
-        let depth = if s.obstacle_on > z { depth } else { -T::one() };
-        let t = n.perp();
-        let rate = -pt.v.dot(n);
-        let law = ContactLaw {
-            stiffness: s.obstacle_law.stiffness,
-            ..s.obstacle_law
+    // Part by part, written out (a loop over the parts made the force
+    // accumulators' indices runtime values, which kept them in memory).
+    macro_rules! sphere {
+        ($i:expr, $pt:expr, $r:expr) => {
+            obstacle_sphere(s, tables, &$pt, $r, &mut slip[C_OBSTACLE + $i], &mut f)
         };
-        let (nf, ft) = obstacle_contact(
-            depth,
-            rate,
-            pt.v.dot(t),
-            &law,
-            s,
-            tables,
-            &mut slip[C_OBSTACLE + i],
-            dt,
-            &mut f.elastic,
-        );
-        f.on_occ(pt, n * nf + t * ft);
+    }
+    let spheres = [
+        sphere!(0, head, s.radius_head),
+        sphere!(1, chest, s.radius_chest),
+        sphere!(2, abdomen, s.radius_chest),
+        sphere!(3, knee, s.radius_knee),
+        sphere!(4, toe, s.radius_toe),
+    ];
+    for (i, (nf, rate)) in spheres.into_iter().enumerate() {
         rep.obstacle_n[i] = nf;
         rep.obstacle_speed[i] = rate;
         rep.obstacle_part[i] = OBSTACLE_SPHERE_CODES[i];
     }
     {
         let (edge_p, edge_v, edge_w) = chair.point(s.plate_edge);
-        let (depth, n) = box_depth(edge_p, T::of(0.02), &s.obstacle);
-        let depth = if s.obstacle_on > z { depth } else { -T::one() };
-        let t = n.perp();
-        let rate = -edge_v.dot(n);
         let i = N_OBSTACLE_SPHERES - 1;
-        let (nf, ft) = obstacle_contact(
-            depth,
-            rate,
-            edge_v.dot(t),
-            &s.obstacle_law,
-            s,
-            tables,
-            &mut slip[C_OBSTACLE + i],
-            dt,
-            &mut f.elastic,
-        );
-        f.on_chair(edge_w, n * nf + t * ft);
+        let (nf, rate) = if box_clear(edge_p, T::of(0.02), &s.obstacle) {
+            slip[C_OBSTACLE + i] = z;
+            (z, z)
+        } else {
+            let (depth, n) = box_depth(edge_p, T::of(0.02), &s.obstacle);
+            let depth = if s.obstacle_on > z { depth } else { -T::one() };
+            let t = n.perp();
+            let rate = -edge_v.dot(n);
+            let (nf, ft) = obstacle_contact(
+                depth,
+                rate,
+                edge_v.dot(t),
+                &s.obstacle_law,
+                s,
+                tables,
+                &mut slip[C_OBSTACLE + i],
+                dt,
+                &mut f.elastic,
+            );
+            f.on_chair(edge_w, n * nf + t * ft);
+            (nf, rate)
+        };
         rep.obstacle_n[i] = nf;
         rep.obstacle_speed[i] = rate;
         rep.obstacle_part[i] = OBSTACLE_SPHERE_CODES[i];
@@ -935,26 +1125,20 @@ pub fn accelerations<T: Real>(
 
     // --- Body parts on the floor (after ejection or tip-over). ---
     let buttock = fr.point(PELVIS, s.ischial + up * s.radius_buttock);
-    let floor_parts = [
-        (head, s.radius_head),
-        (chest, s.radius_chest),
-        (knee, s.radius_knee),
-        (toe, s.radius_toe),
-        (buttock, s.radius_buttock),
+    // Part by part, written out (as for the obstacle).
+    macro_rules! floor {
+        ($i:expr, $pt:expr, $r:expr) => {
+            floor_part(s, &$pt, $r, &mut slip[C_FLOOR + $i], &mut f)
+        };
+    }
+    let floors = [
+        floor!(0, head, s.radius_head),
+        floor!(1, chest, s.radius_chest),
+        floor!(2, knee, s.radius_knee),
+        floor!(3, toe, s.radius_toe),
+        floor!(4, buttock, s.radius_buttock),
     ];
-    for (i, (pt, r)) in floor_parts.iter().enumerate() {
-        let rate = -pt.v.z;
-        let (nf, ft) = contact_force(
-            *r - pt.p.z,
-            rate,
-            pt.v.x,
-            &s.floor_law,
-            T::of(1e3),
-            &mut slip[C_FLOOR + i],
-            dt,
-            &mut f.elastic,
-        );
-        f.on_occ(pt, up * nf + fwd * ft);
+    for (i, (nf, rate)) in floors.into_iter().enumerate() {
         rep.floor_n[i] = nf;
         rep.floor_speed[i] = rate;
     }
@@ -1002,31 +1186,21 @@ pub fn accelerations<T: Real>(
 
     // --- Solve. ---
     let mut qf = f.occ;
-    let mut m = occupant_inertia(s, &fr, b, &mut qf);
+    occupant_loads(s, &fr, &cgs, b, &mut qf);
     for i in 0..6 {
         if s.occ_free[i] <= z {
-            for j in 0..6 {
-                m[i][j] = z;
-                m[j][i] = z;
-            }
-            m[i][i] = T::one();
             qf[i] = z;
         }
     }
     if s.rigid {
-        let mut mr = [[z; 3]; 3];
         let mut br = [z; 3];
-        let fold = |i: usize| i.min(2);
         for i in 0..6 {
             br[fold(i)] = br[fold(i)] + qf[i];
-            for j in 0..6 {
-                mr[fold(i)][fold(j)] = mr[fold(i)][fold(j)] + m[i][j];
-            }
         }
-        cholesky_solve(&mut mr, &mut br);
+        cholesky_solve(&mr, &mut br);
         rep.occ_acc = [br[0], br[1], br[2], br[2], br[2], br[2]];
     } else {
-        cholesky_solve(&mut m, &mut qf);
+        cholesky_solve(&m, &mut qf);
         rep.occ_acc = qf;
     }
     let free = s.chair_free;
@@ -1036,6 +1210,75 @@ pub fn accelerations<T: Real>(
         f.chair[2] / s.chair_inertia * free,
     ];
     rep
+}
+
+/// An occupant contact sphere (centre `pt`, radius `r`) against the
+/// obstacle box: applies the force, returns (N, closing rate); (0, 0)
+/// without the rest of the work when the sphere is clear of the box.
+#[inline(always)]
+fn obstacle_sphere<T: Real>(
+    s: &Setup<T>,
+    tables: &Tables<T>,
+    pt: &OccPoint<T>,
+    r: T,
+    slip: &mut T,
+    f: &mut Forces<T>,
+) -> (T, T) {
+    if box_clear(pt.p, r, &s.obstacle) {
+        *slip = T::zero();
+        return (T::zero(), T::zero());
+    }
+    let (depth, n) = box_depth(pt.p, r, &s.obstacle);
+    let depth = if s.obstacle_on > T::zero() {
+        depth
+    } else {
+        -T::one()
+    };
+    let t = n.perp();
+    let rate = -pt.v.dot(n);
+    let law = ContactLaw {
+        stiffness: s.obstacle_law.stiffness,
+        ..s.obstacle_law
+    };
+    let (nf, ft) = obstacle_contact(
+        depth,
+        rate,
+        pt.v.dot(t),
+        &law,
+        s,
+        tables,
+        slip,
+        s.dt,
+        &mut f.elastic,
+    );
+    f.on_occ(pt, n * nf + t * ft);
+    (nf, rate)
+}
+
+/// An occupant contact sphere (centre `pt`, radius `r`) on the floor:
+/// applies the force, returns (N, closing rate).
+#[inline(always)]
+fn floor_part<T: Real>(
+    s: &Setup<T>,
+    pt: &OccPoint<T>,
+    r: T,
+    slip: &mut T,
+    f: &mut Forces<T>,
+) -> (T, T) {
+    let rate = -pt.v.z;
+    let (nf, ft) = contact_force(
+        r - pt.p.z,
+        rate,
+        pt.v.x,
+        &s.floor_law,
+        T::of(1e3),
+        slip,
+        s.dt,
+        &mut f.elastic,
+    );
+    let (up, fwd) = (v2(T::zero(), T::one()), v2(T::one(), T::zero()));
+    f.on_occ(pt, up * nf + fwd * ft);
+    (nf, rate)
 }
 
 /// Obstacle contact: the force–deflection law plus damping, and friction.
@@ -1072,7 +1315,25 @@ fn obstacle_contact<T: Real>(
 /// q ← q + v·dt (semi-implicit Euler). While settling, velocities decay with
 /// time constant `SETTLE_TAU_S` so the pulse starts from static equilibrium.
 pub fn step<T: Real>(s: &Setup<T>, st: &mut CrashState<T>, tables: &Tables<T>) -> StepReport<T> {
-    let rep = accelerations(s, st, tables);
+    let trig = Trig::of(st);
+    step_at(s, st, tables, &trig)
+}
+
+/// [`step`] given the state's [`Trig`]. The scenario loop keeps the new
+/// state's `Trig::of` for the tracker and the next step, so each state's
+/// angles are turned into (cos, sin) once.
+///
+/// Always inlined: in the scenario loop most of the report (the contact
+/// force breakdown, the elastic energy) is never read, and inlined, the
+/// work that only feeds it is dropped (while settling, all of it).
+#[inline(always)]
+pub fn step_at<T: Real>(
+    s: &Setup<T>,
+    st: &mut CrashState<T>,
+    tables: &Tables<T>,
+    trig: &Trig<T>,
+) -> StepReport<T> {
+    let rep = accelerations_at(s, st, tables, trig);
     let dt = s.dt;
     let decay = if st.time_s < T::zero() {
         T::one() - dt / T::of(SETTLE_TAU_S)
@@ -1099,9 +1360,8 @@ pub fn mechanical_energy<T: Real>(s: &Setup<T>, st: &CrashState<T>, tables: &Tab
     let mut probe = *st;
     let rep = accelerations(s, &mut probe, tables);
     let (b, _) = body_load(s, st.time_s, tables);
-    let fr = OccFrame::new(s, &st.occ_q, &st.occ_v);
-    let mut unused = [T::zero(); 6];
-    let m = occupant_inertia(s, &fr, b, &mut unused);
+    let fr = OccFrame::new(s, &st.occ_q, &st.occ_v, Trig::of(st).occ);
+    let m = occupant_inertia(s, &segment_cgs(s, &fr));
     let v = &st.occ_v;
     let mut kinetic = T::zero();
     for i in 0..6 {
