@@ -35,7 +35,7 @@ use serde_json::{Value, json};
 
 use crate::checkpoint::Partial;
 use crate::error::{Error, Result};
-use crate::gpu::{CrashKernel, Gpu, RideKernel};
+use crate::gpu::{CrashKernel, Gpu, GpuError, RideKernel};
 use crate::model::{self, OutputKind, OutputSpec, Tables};
 use crate::params::{CrashParams, Kind};
 use crate::real::Real;
@@ -174,52 +174,36 @@ impl Engine {
     /// Picks and, for the GPU, starts the engine (adapter, device, compiled
     /// kernel).
     pub fn select(backend: Backend, precision: Precision) -> Result<Self> {
-        match backend {
-            Backend::Cpu => Ok(Engine::cpu()),
-            Backend::Gpu if precision != Precision::F32 => Err(Error::input(
-                "command line",
-                "--backend",
-                "the GPU engine computes in f32: add --precision f32 (or use --backend cpu)",
-            )),
-            Backend::Gpu => {
-                let gpu = Gpu::new()?;
-                let kernel = CrashKernel::new(&gpu)?;
-                Ok(Engine {
-                    gpu: Some(kernel),
-                    ..Engine::cpu()
-                })
-            }
-            Backend::Auto if precision != Precision::F32 => Ok(Engine::cpu()),
-            Backend::Auto => {
-                let note = |m: String| Engine {
-                    note: Some(m),
-                    ..Engine::cpu()
-                };
-                match Gpu::new() {
-                    Ok(g) if g.info.software => Ok(note(format!(
-                        "software adapter `{}` not used: the CPU engine is faster",
-                        g.info.name
-                    ))),
-                    Ok(g) => match CrashKernel::new(&g) {
-                        Ok(kernel) => Ok(Engine {
-                            gpu: Some(kernel),
-                            ..Engine::cpu()
-                        }),
-                        Err(e) => Ok(note(format!("GPU not used: {e}"))),
-                    },
-                    Err(e) => Ok(note(format!("GPU not used: {e}"))),
-                }
-            }
-        }
+        Self::start(backend, precision, |gpu| {
+            Ok(Engine {
+                gpu: Some(CrashKernel::new(gpu)?),
+                ..Engine::cpu()
+            })
+        })
     }
 
     /// [`Engine::select`] for a study's model: the crash kernel for crash
     /// studies, the ride kernel ([`RideKernel`]) for ride studies, chosen by
     /// the same rules.
     pub fn for_study(study: &Study, backend: Backend, precision: Precision) -> Result<Self> {
-        if study.model == Model::Crash {
-            return Self::select(backend, precision);
+        match study.model {
+            Model::Crash => Self::select(backend, precision),
+            Model::Ride => Self::start(backend, precision, |gpu| {
+                Ok(Engine {
+                    ride_gpu: Some(RideKernel::new(gpu)?),
+                    ..Engine::cpu()
+                })
+            }),
         }
+    }
+
+    /// The rules of [`Engine::select`], with `build` compiling the model's
+    /// kernel on the adapter.
+    fn start(
+        backend: Backend,
+        precision: Precision,
+        build: impl Fn(&Gpu) -> std::result::Result<Engine, GpuError>,
+    ) -> Result<Self> {
         match backend {
             Backend::Cpu => Ok(Engine::cpu()),
             Backend::Gpu if precision != Precision::F32 => Err(Error::input(
@@ -227,13 +211,7 @@ impl Engine {
                 "--backend",
                 "the GPU engine computes in f32: add --precision f32 (or use --backend cpu)",
             )),
-            Backend::Gpu => {
-                let gpu = Gpu::new()?;
-                Ok(Engine {
-                    ride_gpu: Some(RideKernel::new(&gpu)?),
-                    ..Engine::cpu()
-                })
-            }
+            Backend::Gpu => Ok(build(&Gpu::new()?)?),
             Backend::Auto if precision != Precision::F32 => Ok(Engine::cpu()),
             Backend::Auto => {
                 let note = |m: String| Engine {
@@ -245,13 +223,7 @@ impl Engine {
                         "software adapter `{}` not used: the CPU engine is faster",
                         g.info.name
                     ))),
-                    Ok(g) => match RideKernel::new(&g) {
-                        Ok(kernel) => Ok(Engine {
-                            ride_gpu: Some(kernel),
-                            ..Engine::cpu()
-                        }),
-                        Err(e) => Ok(note(format!("GPU not used: {e}"))),
-                    },
+                    Ok(g) => Ok(build(&g).unwrap_or_else(|e| note(format!("GPU not used: {e}")))),
                     Err(e) => Ok(note(format!("GPU not used: {e}"))),
                 }
             }
