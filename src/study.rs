@@ -2148,10 +2148,10 @@ fn validate_name(source: &str, field: &str, name: &str) -> Result<()> {
     }
 }
 
-/// Loads a two-column CSV table with the given header: the first column
-/// strictly increasing from 0, every value finite. Errors name the file,
-/// the line and the column.
-pub fn load_table(path: &Path, header: [&str; 2]) -> Result<(Vec<f64>, Vec<f64>)> {
+/// The data rows of a numeric CSV file with exactly the columns `header`
+/// (checked), each with its line number: every cell a finite number, at
+/// least two rows. Errors name the file, the column and the line.
+fn read_numeric_table(path: &Path, header: &[&str]) -> Result<Vec<(u64, Vec<f64>)>> {
     let file_name = path.display().to_string();
     let file = std::fs::File::open(path).map_err(|e| Error::io("cannot read", path, e))?;
     let mut reader = csv::ReaderBuilder::new()
@@ -2180,25 +2180,26 @@ pub fn load_table(path: &Path, header: [&str; 2]) -> Result<(Vec<f64>, Vec<f64>)
             ),
         ));
     }
-    let (mut xs, mut ys) = (Vec::new(), Vec::new());
+    let mut rows = Vec::new();
     for record in reader.records() {
         let record = record.map_err(csv_err)?;
         let line = record.position().map_or(0, |p| p.line());
-        if record.len() != 2 {
+        if record.len() != header.len() {
             return Err(Error::input(
                 &file_name,
                 header[0],
                 format!(
-                    "line {line}: expected 2 columns ({}), found {}",
+                    "line {line}: expected {} columns ({}), found {}",
+                    header.len(),
                     header.join(","),
                     record.len()
                 ),
             ));
         }
-        let mut row = [0.0; 2];
+        let mut row = Vec::with_capacity(header.len());
         for (col, text) in record.iter().enumerate() {
             let value = text.parse::<f64>().ok().filter(|v| v.is_finite());
-            row[col] = value.ok_or_else(|| {
+            row.push(value.ok_or_else(|| {
                 Error::input(
                     &file_name,
                     header[col],
@@ -2207,36 +2208,11 @@ pub fn load_table(path: &Path, header: [&str; 2]) -> Result<(Vec<f64>, Vec<f64>)
                         col + 1
                     ),
                 )
-            })?;
+            })?);
         }
-        let [x, y] = row;
-        match xs.last() {
-            None if x != 0.0 => {
-                return Err(Error::input(
-                    &file_name,
-                    header[0],
-                    format!(
-                        "line {line}, column 1: the first {} must be 0, found {x}",
-                        header[0]
-                    ),
-                ));
-            }
-            Some(&prev) if x <= prev => {
-                return Err(Error::input(
-                    &file_name,
-                    header[0],
-                    format!(
-                        "line {line}, column 1: {} must increase strictly, found {x} after {prev}",
-                        header[0]
-                    ),
-                ));
-            }
-            _ => {}
-        }
-        xs.push(x);
-        ys.push(y);
+        rows.push((line, row));
     }
-    if xs.len() < 2 {
+    if rows.len() < 2 {
         return Err(Error::input(
             &file_name,
             header[0],
@@ -2246,104 +2222,63 @@ pub fn load_table(path: &Path, header: [&str; 2]) -> Result<(Vec<f64>, Vec<f64>)
             ),
         ));
     }
-    Ok((xs, ys))
+    Ok(rows)
+}
+
+/// Checks a table's first column: it starts at 0 and increases strictly
+/// (`strict`) or never decreases.
+fn check_abscissa(
+    file_name: &str,
+    name: &str,
+    rows: &[(u64, Vec<f64>)],
+    strict: bool,
+) -> Result<()> {
+    for (k, (line, row)) in rows.iter().enumerate() {
+        let x = row[0];
+        if k == 0 && x != 0.0 {
+            return Err(Error::input(
+                file_name,
+                name,
+                format!("line {line}, column 1: the first {name} must be 0, found {x}"),
+            ));
+        }
+        if k > 0 {
+            let prev = rows[k - 1].1[0];
+            if (strict && x <= prev) || x < prev {
+                let rule = if strict {
+                    "must increase strictly"
+                } else {
+                    "must not decrease (a repeated x_m is a vertical face)"
+                };
+                return Err(Error::input(
+                    file_name,
+                    name,
+                    format!("line {line}, column 1: {name} {rule}, found {x} after {prev}"),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Loads a two-column CSV table with the given header: the first column
+/// strictly increasing from 0, every value finite. Errors name the file,
+/// the line and the column.
+pub fn load_table(path: &Path, header: [&str; 2]) -> Result<(Vec<f64>, Vec<f64>)> {
+    let rows = read_numeric_table(path, &header)?;
+    check_abscissa(&path.display().to_string(), header[0], &rows, true)?;
+    Ok(rows.into_iter().map(|(_, r)| (r[0], r[1])).unzip())
 }
 
 /// Reads a `profile_file` road: header `x_m,left_z_m,right_z_m`, x from 0
 /// and non-decreasing (a repeated x is a vertical face), at least two rows;
 /// heights in m.
 pub fn load_road(path: &Path) -> Result<RideTables<f64>> {
-    const HEADER: [&str; 3] = ["x_m", "left_z_m", "right_z_m"];
     let file_name = path.display().to_string();
-    let file = std::fs::File::open(path).map_err(|e| Error::io("cannot read", path, e))?;
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .flexible(true)
-        .trim(csv::Trim::All)
-        .from_reader(std::io::BufReader::new(file));
-    let csv_err = |e: csv::Error| Error::Csv {
-        path: path.to_path_buf(),
-        source: e,
-    };
-    let found: Vec<String> = reader
-        .headers()
-        .map_err(csv_err)?
-        .iter()
-        .map(str::to_string)
-        .collect();
-    if found != HEADER {
-        return Err(Error::input(
-            &file_name,
-            "header",
-            format!(
-                "line 1: expected the header `{}`, found `{}`",
-                HEADER.join(","),
-                found.join(",")
-            ),
-        ));
-    }
-    let (mut left, mut right) = (Vec::new(), Vec::new());
-    for record in reader.records() {
-        let record = record.map_err(csv_err)?;
-        let line = record.position().map_or(0, |p| p.line());
-        if record.len() != 3 {
-            return Err(Error::input(
-                &file_name,
-                "x_m",
-                format!(
-                    "line {line}: expected 3 columns ({}), found {}",
-                    HEADER.join(","),
-                    record.len()
-                ),
-            ));
-        }
-        let mut row = [0.0; 3];
-        for (col, text) in record.iter().enumerate() {
-            let value = text.parse::<f64>().ok().filter(|v| v.is_finite());
-            row[col] = value.ok_or_else(|| {
-                Error::input(
-                    &file_name,
-                    HEADER[col],
-                    format!(
-                        "line {line}, column {}: expected a finite number, found `{text}`",
-                        col + 1
-                    ),
-                )
-            })?;
-        }
-        let [x, zl, zr] = row;
-        match left.last() {
-            None if x != 0.0 => {
-                return Err(Error::input(
-                    &file_name,
-                    "x_m",
-                    format!("line {line}, column 1: the first x_m must be 0, found {x}"),
-                ));
-            }
-            Some(&(prev, _)) if x < prev => {
-                return Err(Error::input(
-                    &file_name,
-                    "x_m",
-                    format!(
-                        "line {line}, column 1: x_m must not decrease (a repeated x_m is a vertical face), found {x} after {prev}"
-                    ),
-                ));
-            }
-            _ => {}
-        }
-        left.push((x, zl));
-        right.push((x, zr));
-    }
-    if left.len() < 2 {
-        return Err(Error::input(
-            &file_name,
-            "x_m",
-            format!(
-                "needs at least two data rows after the header `{}`",
-                HEADER.join(",")
-            ),
-        ));
-    }
+    let rows = read_numeric_table(path, &["x_m", "left_z_m", "right_z_m"])?;
+    check_abscissa(&file_name, "x_m", &rows, false)?;
+    let left: Vec<(f64, f64)> = rows.iter().map(|(_, r)| (r[0], r[1])).collect();
+    let right: Vec<(f64, f64)> = rows.iter().map(|(_, r)| (r[0], r[2])).collect();
     RideTables::from_tracks(&left, &right)
         .map_err(|e| Error::input(&file_name, "x_m", e.to_string()))
 }
