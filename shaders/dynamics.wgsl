@@ -419,78 +419,72 @@ fn joint_torque(theta: f32, omega: f32, k: f32, c: f32, flex: f32, ext: f32, ks:
     return tau;
 }
 
-// cholesky_factor: the Cholesky factor L of the symmetric positive definite
-// m (m = L Lᵀ) in the lower triangle, with the reciprocals 1/L[j][j] on the
-// diagonal (the solve multiplies by them); the upper triangle is m's. Always
-// 6×6: the rigid occupant's 3×3 system is padded with an identity block
-// (and its right-hand side with zeros), which leaves its three solutions
-// bit-identical to the Rust twin's 3×3 solve.
-fn cholesky_factor(m_in: array<array<f32, 6>, 6>) -> array<array<f32, 6>, 6> {
-    var m = m_in;
+// cholesky_factor: factors the symmetric positive definite m in place
+// (m = L Lᵀ): L in the lower triangle, with the reciprocals 1/L[j][j] on the
+// diagonal (the solve multiplies by them); the upper triangle is m's.
+// Always 6×6: the rigid occupant's 3×3 system is padded with an identity
+// block (and its right-hand side with zeros), which leaves its three
+// solutions bit-identical to the Rust twin's 3×3 solve.
+fn cholesky_factor(m: ptr<function, array<array<f32, 6>, 6>>) {
     for (var j = 0u; j < 6u; j++) {
-        var d = m[j][j];
+        var d = (*m)[j][j];
         for (var k = 0u; k < j; k++) {
-            d = d - m[j][k] * m[j][k];
+            d = d - (*m)[j][k] * (*m)[j][k];
         }
         d = sqrt(max(d, 1e-12));
         let inv = 1.0 / d;
-        m[j][j] = inv;
+        (*m)[j][j] = inv;
         for (var i = j + 1u; i < 6u; i++) {
-            var sum = m[i][j];
+            var sum = (*m)[i][j];
             for (var k = 0u; k < j; k++) {
-                sum = sum - m[i][k] * m[j][k];
+                sum = sum - (*m)[i][k] * (*m)[j][k];
             }
-            m[i][j] = sum * inv;
+            (*m)[i][j] = sum * inv;
         }
     }
-    return m;
 }
 
-// cholesky_solve: x with L Lᵀ x = b for the factor L of cholesky_factor.
-// L[1][0] = +0 (M[1][0] = 0: the translations are decoupled), so its two
-// terms are skipped where the other factor is finite, as in the Rust twin.
-// Each row ends with a multiply by the stored 1/L[i][i].
-fn cholesky_solve(m: array<array<f32, 6>, 6>, b_in: array<f32, 6>) -> array<f32, 6> {
-    var b = b_in;
+// cholesky_solve: solves L Lᵀ x = b in place for the factor of
+// cholesky_factor. L[1][0] = +0 (M[1][0] = 0: the translations are
+// decoupled), so its two terms are skipped where the other factor is
+// finite, as in the Rust twin. Each row ends with a multiply by the stored
+// 1/L[i][i].
+fn cholesky_solve(m: ptr<function, array<array<f32, 6>, 6>>, b: ptr<function, array<f32, 6>>) {
     for (var i = 0u; i < 6u; i++) {
-        var sum = b[i];
+        var sum = (*b)[i];
         for (var k = 0u; k < i; k++) {
-            if i == 1u && k == 0u && is_finite(b[0]) {
+            if i == 1u && k == 0u && is_finite((*b)[0]) {
                 continue;
             }
-            sum = sum - m[i][k] * b[k];
+            sum = sum - (*m)[i][k] * (*b)[k];
         }
-        b[i] = sum * m[i][i];
+        (*b)[i] = sum * (*m)[i][i];
     }
     for (var ii = 0u; ii < 6u; ii++) {
         let i = 5u - ii;
-        var sum = b[i];
+        var sum = (*b)[i];
         for (var k = i + 1u; k < 6u; k++) {
-            if i == 0u && k == 1u && is_finite(b[1]) {
+            if i == 0u && k == 1u && is_finite((*b)[1]) {
                 continue;
             }
-            sum = sum - m[k][i] * b[k];
+            sum = sum - (*m)[k][i] * (*b)[k];
         }
-        b[i] = sum * m[i][i];
+        (*b)[i] = sum * (*m)[i][i];
     }
-    return b;
 }
 
-// segment_cgs: the CG of each segment as an occupant point.
-fn segment_cgs(fr: OccFrame) -> array<OccPoint, 4> {
-    return array<OccPoint, 4>(
-        point(fr, PELVIS, s.cg[PELVIS]),
-        point(fr, TORSO, s.cg[TORSO]),
-        point(fr, HEAD, s.cg[HEAD]),
-        point(fr, SHANK, s.cg[SHANK]),
-    );
+// segment_cgs, one segment at a time: the CG of segment `seg` as an
+// occupant point. (Passing the four as an array of structs, and the matrix
+// by value, doubled lavapipe's run time.)
+fn segment_cg(fr: OccFrame, seg: u32) -> OccPoint {
+    return point(fr, seg, s.cg[seg]);
 }
 
-// The occupant mass matrix at q from the segment CG Jacobians `cgs`.
-fn occupant_inertia(cgs: array<OccPoint, 4>) -> array<array<f32, 6>, 6> {
+// The occupant mass matrix at q from the segment CG Jacobians.
+fn occupant_inertia(fr: OccFrame) -> array<array<f32, 6>, 6> {
     var m: array<array<f32, 6>, 6>;
     for (var seg = 0u; seg < 4u; seg++) {
-        let pt = cgs[seg];
+        let pt = segment_cg(fr, seg);
         let ms = s.seg_mass[seg];
         let ca = array<u32, 2>(pt.a1, pt.a2);
         let cw = array<vec2<f32>, 2>(pt.w1, pt.w2);
@@ -518,9 +512,9 @@ fn occupant_inertia(cgs: array<OccPoint, 4>) -> array<array<f32, 6>, 6> {
 
 // occupant_loads: adds the velocity-product and body-load forces (load per
 // unit mass `b`) into `q_force`.
-fn occupant_loads(fr: OccFrame, cgs: array<OccPoint, 4>, b: vec2<f32>, q_force: ptr<function, array<f32, 6>>) {
+fn occupant_loads(fr: OccFrame, b: vec2<f32>, q_force: ptr<function, array<f32, 6>>) {
     for (var seg = 0u; seg < 4u; seg++) {
-        let pt = cgs[seg];
+        let pt = segment_cg(fr, seg);
         let ms = s.seg_mass[seg];
         // Centripetal acceleration of the CG (r = −perp(w)).
         let w1r = vec2<f32>(-pt.w1.y, pt.w1.x);
@@ -593,9 +587,7 @@ fn accelerations_at(trig: Trig) -> StepReport {
     );
 
     // --- Mass matrix, factored first (it depends on the posture alone). ---
-    let cgs = segment_cgs(fr);
-    let m = occupant_inertia(cgs);
-    var l: array<array<f32, 6>, 6>;
+    var m = occupant_inertia(fr);
     if s.rigid {
         // Fold the four angles into one (Tᵀ M T), padded to 6×6.
         var mr: array<array<f32, 6>, 6>;
@@ -607,10 +599,9 @@ fn accelerations_at(trig: Trig) -> StepReport {
         mr[3][3] = 1.0;
         mr[4][4] = 1.0;
         mr[5][5] = 1.0;
-        l = cholesky_factor(mr);
-    } else {
-        l = cholesky_factor(m);
+        m = mr;
     }
+    cholesky_factor(&m);
 
     forces = Forces();
     var rep: StepReport;
@@ -813,16 +804,17 @@ fn accelerations_at(trig: Trig) -> StepReport {
 
     // --- Solve. ---
     var qf = forces.occ;
-    occupant_loads(fr, cgs, b, &qf);
+    occupant_loads(fr, b, &qf);
     if s.rigid {
         var br: array<f32, 6>;
         for (var i = 0u; i < 6u; i++) {
             br[min(i, 2u)] = br[min(i, 2u)] + qf[i];
         }
-        let x = cholesky_solve(l, br);
-        rep.occ_acc = array<f32, 6>(x[0], x[1], x[2], x[2], x[2], x[2]);
+        cholesky_solve(&m, &br);
+        rep.occ_acc = array<f32, 6>(br[0], br[1], br[2], br[2], br[2], br[2]);
     } else {
-        rep.occ_acc = cholesky_solve(l, qf);
+        cholesky_solve(&m, &qf);
+        rep.occ_acc = qf;
     }
     let free = s.chair_free;
     rep.chair_acc = array<f32, 3>(

@@ -6,9 +6,9 @@
 //! `src/model/` (`setup` ↔ `Setup::new`, `contact_force`, `edge_contact`,
 //! `face_probe`, `box_depth`, `box_clear`, `obstacle_contact`,
 //! `tether_force`, `joint_torque`, `cholesky_factor`, `cholesky_solve`,
-//! `segment_cgs`, `occupant_inertia`, `occupant_loads`, `body_load`,
-//! `accelerations`, `step`, `push_bin`, `run_setup`, …), so the two read side
-//! by side. The host-shared structs (`CrashParams`, `CrashOutcome`,
+//! `segment_cgs` (`segment_cg`), `occupant_inertia`, `occupant_loads`,
+//! `body_load`, `accelerations`, `step`, `push_bin`, `run_setup`, …), so the
+//! two read side by side. The host-shared structs (`CrashParams`, `CrashOutcome`,
 //! `CrashState`, `HeadInjury`, [`Globals`], [`Progress`], [`PhiloxJob`],
 //! [`PhiloxResult`]) mirror the `#[repr(C)]` Rust types field for field;
 //! `tests/gpu.rs` parses the WGSL with naga and checks every name, offset and
@@ -60,6 +60,13 @@
 //!   block, which gives the same three solutions bit for bit.
 //! * Not mirrored: elastic energy (traces only), the trace rows, and the
 //!   physics tests' coordinate pins (`Setup::occ_free`).
+//! * Loops: the Rust twin writes out (unrolls) the Cholesky columns and
+//!   rows, the mass matrix's segments and the per-part contact loops so that
+//!   every index is a compile-time constant (the matrix and the force sums
+//!   then stay in CPU registers); the WGSL keeps the loops. Same operations
+//!   in the same order. The WGSL passes the matrix to `cholesky_factor` /
+//!   `cholesky_solve` by pointer and computes one segment's CG point at a
+//!   time: by-value arrays of them doubled lavapipe's run time.
 //! * What cannot match bit for bit: `sin`, `cos` and `sqrt` of the device
 //!   (and any fused multiply-adds its compiler forms) round differently from
 //!   the CPU's libm, so trajectories differ at the f32 rounding level and
