@@ -39,7 +39,7 @@ use crate::gpu::{CrashKernel, Gpu, GpuError, RideKernel};
 use crate::model::{self, OutputKind, OutputSpec, Tables};
 use crate::params::{CrashParams, Kind};
 use crate::real::Real;
-use crate::ride::{self, RideParams, RideSetup, RideTables};
+use crate::ride::{self, RideParams, RideTables};
 use crate::sampling::PointSet;
 pub use crate::shard::{Layout, Shard, scenario_range};
 use crate::shard::{RunIdentity, ShardInfo};
@@ -412,13 +412,11 @@ fn varied_inputs(study: &Study, fields: &[f64]) -> Vec<f64> {
     study.varied.iter().map(|v| fields[v.field]).collect()
 }
 
-/// One ride scenario on the CPU, as [`ride::simulate`] runs it (set-up and
-/// limits in f64 from the parameters rounded to `T`), with its step count.
+/// One ride scenario on the CPU, as [`ride::simulate`] runs it, with its
+/// step count.
 fn ride_row<T: Real>(p: &RideParams<f64>, tables: &RideTables<T>) -> (Vec<f64>, u64) {
-    let p = p.cast::<T>().to_f64();
-    let setup = RideSetup::new(&p, tables);
-    let limits = ride::limits(&p, &setup);
-    let outcome = ride::run_setup(&setup.cast(), &limits, tables, 0, &mut |_, _, _, _| {});
+    let (setup, limits) = ride::scenario_setup(&p.cast::<T>(), tables);
+    let outcome = ride::run_setup(&setup, &limits, tables, 0, &mut |_, _, _, _| {});
     (outcome.values().to_vec(), u64::from(setup.steps))
 }
 
@@ -1167,7 +1165,7 @@ fn csv_row(line: &mut String, index: u64, study: &Study, row: &Row, f32_out: boo
 /// Appends an output value as text: labels by name, booleans as
 /// `true`/`false`, numbers in the shortest form that reads back exactly
 /// (as f32 when the run was f32).
-fn write_output(line: &mut String, spec: &OutputSpec, v: f64, f32_out: bool) {
+pub(crate) fn write_output(line: &mut String, spec: &OutputSpec, v: f64, f32_out: bool) {
     match spec.kind {
         OutputKind::Real => {
             let _ = if f32_out {

@@ -733,15 +733,7 @@ impl Study {
                 "{source}: obstacle_law_file: not used, since obstacle = \"none\" (there is nothing to strike)"
             ));
         }
-        self.check_design(source, strict, &mut warnings)?;
-        if let Err(e) = self.point_set() {
-            let field = match e {
-                SamplingError::TooManyDimensions { .. } => "vary",
-                _ => "study.samples",
-            };
-            let field = if strict { field } else { "--set" };
-            return Err(Error::input(source, field, e.to_string()));
-        }
+        self.check_points(source, strict, &mut warnings)?;
         let mut tables = Tables::default();
         if let Some(path) = &self.pulse_file {
             let (t, a) = load_table(path, ["time_s", "decel_g"])?;
@@ -836,7 +828,16 @@ impl Study {
             ));
         }
         let mut warnings = self.clamp_warnings();
-        self.check_design(source, strict, &mut warnings)?;
+        self.check_points(source, strict, &mut warnings)?;
+        self.ride_tables = tables;
+        self.warnings = warnings;
+        Ok(())
+    }
+
+    /// Whether the design and the point set can be built (both models), with
+    /// the design's warnings.
+    fn check_points(&self, source: &str, strict: bool, warnings: &mut Vec<String>) -> Result<()> {
+        self.check_design(source, strict, warnings)?;
         if let Err(e) = self.point_set() {
             let field = match e {
                 SamplingError::TooManyDimensions { .. } => "vary",
@@ -845,8 +846,6 @@ impl Study {
             let field = if strict { field } else { "--set" };
             return Err(Error::input(source, field, e.to_string()));
         }
-        self.ride_tables = tables;
-        self.warnings = warnings;
         Ok(())
     }
 

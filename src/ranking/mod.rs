@@ -80,7 +80,7 @@ use serde_json::{Value, json};
 
 use crate::engine::{
     Backend, Engine, Kernels, PointScratch, Precision, Row, RunTables, Totals, is_gpu_failure,
-    simulate_points,
+    simulate_points, write_output,
 };
 use crate::error::{Error, Result};
 use crate::model::{OutputKind, OutputSpec};
@@ -997,32 +997,6 @@ impl Columns {
             write_output(line, &study.output_specs()[o], row.outputs[o], self.f32_out);
         }
         line.push('\n');
-    }
-}
-
-/// An output value as CSV text (as the engine writes it).
-fn write_output(line: &mut String, spec: &OutputSpec, v: f64, f32_out: bool) {
-    use std::fmt::Write as _;
-    match spec.kind {
-        OutputKind::Real => {
-            let _ = if f32_out {
-                write!(line, "{}", v as f32)
-            } else {
-                write!(line, "{v}")
-            };
-        }
-        OutputKind::Bool => line.push_str(if v != 0.0 { "true" } else { "false" }),
-        OutputKind::Label(labels) => {
-            match (v.is_finite() && v >= 0.0 && v.fract() == 0.0)
-                .then(|| labels.get(v as usize))
-                .flatten()
-            {
-                Some(l) => line.push_str(l),
-                None => {
-                    let _ = write!(line, "{v}");
-                }
-            }
-        }
     }
 }
 
