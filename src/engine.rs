@@ -438,20 +438,34 @@ pub(crate) fn simulate_points<T: Real>(
         ab: vec![0.0; 2 * k],
     };
     let rows = match (study.model, gpu.crash, gpu.ride) {
+        // Tasks of a few batches each: the batch step runs
+        // `model::BATCH_LANES` scenarios side by side.
         (Model::Crash, None, _) => pool.install(|| {
-            (0..count)
+            let per_task = 4 * model::BATCH_LANES;
+            (0..count.div_ceil(per_task))
                 .into_par_iter()
-                .map_init(scratch, |s, j| {
-                    point(j, s);
-                    let (params, clamped) = study.scenario_at(&s.u);
-                    let outcome = model::simulate::<T>(&params.cast(), &tables.crash);
-                    Row {
-                        inputs: varied_inputs(study, fields_of(&params)),
-                        clamped,
-                        steps: scenario_steps(&params),
-                        outputs: outcome.values().to_vec(),
-                    }
+                .map_init(scratch, |s, task| {
+                    let range = task * per_task..((task + 1) * per_task).min(count);
+                    let sampled: Vec<(CrashParams<f64>, ClampMask)> = range
+                        .map(|j| {
+                            point(j, s);
+                            study.scenario_at(&s.u)
+                        })
+                        .collect();
+                    let cast: Vec<CrashParams<T>> = sampled.iter().map(|(p, _)| p.cast()).collect();
+                    let outcomes = model::simulate_batch::<T>(&cast, &tables.crash);
+                    sampled
+                        .into_iter()
+                        .zip(outcomes)
+                        .map(|((params, clamped), outcome)| Row {
+                            inputs: varied_inputs(study, fields_of(&params)),
+                            clamped,
+                            steps: scenario_steps(&params),
+                            outputs: outcome.values().to_vec(),
+                        })
+                        .collect::<Vec<Row>>()
                 })
+                .flatten_iter()
                 .collect()
         }),
         (Model::Crash, Some(kernel), _) => {

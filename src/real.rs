@@ -1,6 +1,14 @@
 //! The float type the model is generic over: `f64` is the reference, `f32` is
 //! what the GPU kernel runs. A thin trait over `num_traits::Float` with the
 //! conversions the model needs spelled short, so the step reads like the WGSL.
+//!
+//! The crash step is generic over [`Lane`] instead, which both a scalar and
+//! [`Lanes`] (a batch of scenarios side by side, the CPU engine's SIMD
+//! form) implement.
+
+// The lane loops index several arrays by one lane number on purpose: that
+// is the form the vectoriser turns into one instruction per operation.
+#![allow(clippy::needless_range_loop)]
 
 use num_traits::Float;
 
@@ -11,9 +19,29 @@ pub trait Real:
     fn of(v: f64) -> Self;
     /// Converts to f64 for reporting.
     fn f64(self) -> f64;
+
+    /// [`crate::model::simulate_batch`] in this type. f32 and f64 run the
+    /// lane-batched step, compiled here once for each (a generic call in
+    /// another crate would compile the step again); other types one
+    /// scenario at a time.
+    fn simulate_batch(
+        params: &[crate::params::CrashParams<Self>],
+        tables: &crate::model::Tables<Self>,
+    ) -> Vec<crate::model::CrashOutcome<Self>> {
+        params
+            .iter()
+            .map(|p| crate::model::simulate(p, tables))
+            .collect()
+    }
 }
 
 impl Real for f32 {
+    fn simulate_batch(
+        params: &[crate::params::CrashParams<Self>],
+        tables: &crate::model::Tables<Self>,
+    ) -> Vec<crate::model::CrashOutcome<Self>> {
+        crate::model::simulate_lanes(params, tables)
+    }
     #[inline(always)]
     fn of(v: f64) -> Self {
         v as f32
@@ -25,6 +53,12 @@ impl Real for f32 {
 }
 
 impl Real for f64 {
+    fn simulate_batch(
+        params: &[crate::params::CrashParams<Self>],
+        tables: &crate::model::Tables<Self>,
+    ) -> Vec<crate::model::CrashOutcome<Self>> {
+        crate::model::simulate_lanes(params, tables)
+    }
     #[inline(always)]
     fn of(v: f64) -> Self {
         v
@@ -32,5 +66,407 @@ impl Real for f64 {
     #[inline(always)]
     fn f64(self) -> f64 {
         self
+    }
+}
+
+/// What the crash step is generic over: one scenario's scalar (any [`Real`],
+/// through the blanket impl) or [`Lanes`], `L` scenarios side by side.
+///
+/// The step's branches are written as masks: a comparison gives a
+/// [`Lane::Mask`], and [`Lane::select`] / [`Lane::choose`] pick per lane.
+/// For a scalar the mask is a `bool` and `choose` is the `if` it replaces,
+/// so the scalar step is the same code it was; for lanes both sides are
+/// computed and blended. Every lane operation is the scalar operation on
+/// that lane (no fused multiply–add, the same libm calls), so each lane of a
+/// [`Lanes`] step is its scenario's scalar step bit for bit.
+///
+/// The methods repeat `Float`'s names so the step reads as before; only
+/// code bounded by `Lane` sees them (`Real` code keeps `Float`'s).
+pub trait Lane:
+    Copy
+    + Default
+    + Send
+    + Sync
+    + std::fmt::Debug
+    + 'static
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::Div<Output = Self>
+    + std::ops::Neg<Output = Self>
+{
+    /// The scalar of one lane.
+    type Scalar: Real;
+    /// The result of a comparison, one truth value per lane.
+    type Mask: LaneMask;
+    /// Scenarios side by side.
+    const LANES: usize;
+
+    fn of(v: f64) -> Self;
+    fn splat(v: Self::Scalar) -> Self;
+    fn zero() -> Self;
+    fn one() -> Self;
+    fn infinity() -> Self;
+    /// Lane `i`'s value.
+    fn lane(self, i: usize) -> Self::Scalar;
+    /// Lane `i` set to `f(i)`.
+    fn from_fn(f: impl FnMut(usize) -> Self::Scalar) -> Self;
+
+    fn max(self, o: Self) -> Self;
+    fn min(self, o: Self) -> Self;
+    fn abs(self) -> Self;
+    fn sqrt(self) -> Self;
+    fn sin(self) -> Self;
+    fn cos(self) -> Self;
+    /// (cos, sin): one libm `sincos` per lane, as the compiler makes of a
+    /// scalar's adjacent `cos` and `sin`.
+    fn cos_sin(self) -> (Self, Self);
+    fn is_finite(self) -> Self::Mask;
+
+    fn lt(self, o: Self) -> Self::Mask;
+    fn le(self, o: Self) -> Self::Mask;
+    fn gt(self, o: Self) -> Self::Mask;
+    fn ge(self, o: Self) -> Self::Mask;
+    /// `a` where `m`, else `b`.
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+    /// [`Lane::select`] of two computed values: for a scalar only the side
+    /// taken is computed (the `if` it replaces), for lanes both are.
+    fn choose(m: Self::Mask, a: impl FnOnce() -> Self, b: impl FnOnce() -> Self) -> Self;
+}
+
+/// A [`Lane`] comparison result.
+pub trait LaneMask:
+    Copy
+    + std::ops::BitAnd<Output = Self>
+    + std::ops::BitOr<Output = Self>
+    + std::ops::Not<Output = Self>
+{
+    /// True in every lane.
+    fn all(self) -> bool;
+    /// True in some lane.
+    fn any(self) -> bool;
+}
+
+impl LaneMask for bool {
+    #[inline(always)]
+    fn all(self) -> bool {
+        self
+    }
+    #[inline(always)]
+    fn any(self) -> bool {
+        self
+    }
+}
+
+impl<T: Real> Lane for T {
+    type Scalar = T;
+    type Mask = bool;
+    const LANES: usize = 1;
+
+    #[inline(always)]
+    fn of(v: f64) -> Self {
+        <T as Real>::of(v)
+    }
+    #[inline(always)]
+    fn splat(v: T) -> Self {
+        v
+    }
+    #[inline(always)]
+    fn zero() -> Self {
+        <T as num_traits::Zero>::zero()
+    }
+    #[inline(always)]
+    fn one() -> Self {
+        <T as num_traits::One>::one()
+    }
+    #[inline(always)]
+    fn infinity() -> Self {
+        <T as Float>::infinity()
+    }
+    #[inline(always)]
+    fn lane(self, _: usize) -> T {
+        self
+    }
+    #[inline(always)]
+    fn from_fn(mut f: impl FnMut(usize) -> T) -> Self {
+        f(0)
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        Float::max(self, o)
+    }
+    #[inline(always)]
+    fn min(self, o: Self) -> Self {
+        Float::min(self, o)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        Float::abs(self)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Float::sqrt(self)
+    }
+    #[inline(always)]
+    fn sin(self) -> Self {
+        Float::sin(self)
+    }
+    #[inline(always)]
+    fn cos(self) -> Self {
+        Float::cos(self)
+    }
+    #[inline(always)]
+    fn cos_sin(self) -> (Self, Self) {
+        let (s, c) = Float::sin_cos(self);
+        (c, s)
+    }
+    #[inline(always)]
+    fn is_finite(self) -> bool {
+        Float::is_finite(self)
+    }
+    #[inline(always)]
+    fn lt(self, o: Self) -> bool {
+        self < o
+    }
+    #[inline(always)]
+    fn le(self, o: Self) -> bool {
+        self <= o
+    }
+    #[inline(always)]
+    fn gt(self, o: Self) -> bool {
+        self > o
+    }
+    #[inline(always)]
+    fn ge(self, o: Self) -> bool {
+        self >= o
+    }
+    #[inline(always)]
+    fn select(m: bool, a: Self, b: Self) -> Self {
+        if m { a } else { b }
+    }
+    #[inline(always)]
+    fn choose(m: bool, a: impl FnOnce() -> Self, b: impl FnOnce() -> Self) -> Self {
+        if m { a() } else { b() }
+    }
+}
+
+/// `L` scenarios' values of one quantity, side by side: the CPU engine's
+/// batch type (structure of arrays, one scenario per lane).
+///
+/// Written as plain per-lane loops over an array rather than with explicit
+/// SIMD intrinsics (or the `wide` crate): the loops are the scalar
+/// operations by construction, which keeps each lane bit-identical to the
+/// scalar engine, and LLVM turns them into vector instructions of whatever
+/// width the function they are inlined into is compiled for (the engine
+/// compiles the batch step for AVX-512 and AVX2 and picks at run time).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(transparent)]
+pub struct Lanes<S, const L: usize>(pub [S; L]);
+
+
+/// Lane-wise truth values of a [`Lanes`] comparison.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(transparent)]
+pub struct Mask<const L: usize>(pub [bool; L]);
+
+impl<const L: usize> std::ops::BitAnd for Mask<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn bitand(mut self, o: Self) -> Self {
+        for i in 0..L {
+            self.0[i] &= o.0[i];
+        }
+        self
+    }
+}
+impl<const L: usize> std::ops::BitOr for Mask<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn bitor(mut self, o: Self) -> Self {
+        for i in 0..L {
+            self.0[i] |= o.0[i];
+        }
+        self
+    }
+}
+impl<const L: usize> std::ops::Not for Mask<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn not(mut self) -> Self {
+        for i in 0..L {
+            self.0[i] = !self.0[i];
+        }
+        self
+    }
+}
+impl<const L: usize> LaneMask for Mask<L> {
+    #[inline(always)]
+    fn all(self) -> bool {
+        // Folded without short-circuit so it compiles to one vector test.
+        self.0.iter().fold(true, |a, &b| a & b)
+    }
+    #[inline(always)]
+    fn any(self) -> bool {
+        self.0.iter().fold(false, |a, &b| a | b)
+    }
+}
+
+impl<S: Real, const L: usize> Default for Lanes<S, L> {
+    #[inline(always)]
+    fn default() -> Self {
+        Lanes([S::default(); L])
+    }
+}
+
+macro_rules! lanes_binary {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl<S: Real, const L: usize> std::ops::$trait for Lanes<S, L> {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(mut self, o: Self) -> Self {
+                for i in 0..L {
+                    self.0[i] = self.0[i] $op o.0[i];
+                }
+                self
+            }
+        }
+    };
+}
+lanes_binary!(Add, add, +);
+lanes_binary!(Sub, sub, -);
+lanes_binary!(Mul, mul, *);
+lanes_binary!(Div, div, /);
+
+impl<S: Real, const L: usize> std::ops::Neg for Lanes<S, L> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(mut self) -> Self {
+        for i in 0..L {
+            self.0[i] = -self.0[i];
+        }
+        self
+    }
+}
+
+impl<S: Real, const L: usize> Lanes<S, L> {
+    #[inline(always)]
+    fn map(mut self, f: impl Fn(S) -> S) -> Self {
+        for i in 0..L {
+            self.0[i] = f(self.0[i]);
+        }
+        self
+    }
+    #[inline(always)]
+    fn zip(mut self, o: Self, f: impl Fn(S, S) -> S) -> Self {
+        for i in 0..L {
+            self.0[i] = f(self.0[i], o.0[i]);
+        }
+        self
+    }
+    #[inline(always)]
+    fn test(self, o: Self, f: impl Fn(S, S) -> bool) -> Mask<L> {
+        let mut m = [false; L];
+        for i in 0..L {
+            m[i] = f(self.0[i], o.0[i]);
+        }
+        Mask(m)
+    }
+}
+
+impl<S: Real, const L: usize> Lane for Lanes<S, L> {
+    type Scalar = S;
+    type Mask = Mask<L>;
+    const LANES: usize = L;
+
+    #[inline(always)]
+    fn of(v: f64) -> Self {
+        Lanes([<S as Real>::of(v); L])
+    }
+    #[inline(always)]
+    fn splat(v: S) -> Self {
+        Lanes([v; L])
+    }
+    #[inline(always)]
+    fn zero() -> Self {
+        Lanes([S::zero(); L])
+    }
+    #[inline(always)]
+    fn one() -> Self {
+        Lanes([S::one(); L])
+    }
+    #[inline(always)]
+    fn infinity() -> Self {
+        Lanes([S::infinity(); L])
+    }
+    #[inline(always)]
+    fn lane(self, i: usize) -> S {
+        self.0[i]
+    }
+    #[inline(always)]
+    fn from_fn(f: impl FnMut(usize) -> S) -> Self {
+        Lanes(std::array::from_fn(f))
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        self.zip(o, Float::max)
+    }
+    #[inline(always)]
+    fn min(self, o: Self) -> Self {
+        self.zip(o, Float::min)
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        self.map(Float::abs)
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        self.map(Float::sqrt)
+    }
+    #[inline(always)]
+    fn sin(self) -> Self {
+        self.map(Float::sin)
+    }
+    #[inline(always)]
+    fn cos(self) -> Self {
+        self.map(Float::cos)
+    }
+    #[inline(always)]
+    fn cos_sin(self) -> (Self, Self) {
+        let (mut c, mut s) = (self, self);
+        for i in 0..L {
+            (s.0[i], c.0[i]) = Float::sin_cos(self.0[i]);
+        }
+        (c, s)
+    }
+    #[inline(always)]
+    fn is_finite(self) -> Mask<L> {
+        self.test(self, |a, _| a.is_finite())
+    }
+    #[inline(always)]
+    fn lt(self, o: Self) -> Mask<L> {
+        self.test(o, |a, b| a < b)
+    }
+    #[inline(always)]
+    fn le(self, o: Self) -> Mask<L> {
+        self.test(o, |a, b| a <= b)
+    }
+    #[inline(always)]
+    fn gt(self, o: Self) -> Mask<L> {
+        self.test(o, |a, b| a > b)
+    }
+    #[inline(always)]
+    fn ge(self, o: Self) -> Mask<L> {
+        self.test(o, |a, b| a >= b)
+    }
+    #[inline(always)]
+    fn select(m: Mask<L>, mut a: Self, b: Self) -> Self {
+        for i in 0..L {
+            a.0[i] = if m.0[i] { a.0[i] } else { b.0[i] };
+        }
+        a
+    }
+    #[inline(always)]
+    fn choose(m: Mask<L>, a: impl FnOnce() -> Self, b: impl FnOnce() -> Self) -> Self {
+        Self::select(m, a(), b())
     }
 }

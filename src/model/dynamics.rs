@@ -31,7 +31,7 @@ use super::geometry::{
     SETTLE_TAU_S, SHANK, Setup, Surface, TORSO, Tether,
 };
 use super::vec2::{V2, v2};
-use crate::real::Real;
+use crate::real::{Lane, LaneMask};
 
 /// Number of frictional contacts, each with one stick–slip state.
 pub const N_CONTACTS: usize = 25;
@@ -89,7 +89,7 @@ unsafe impl bytemuck::Pod for CrashState<f32> {}
 unsafe impl bytemuck::Zeroable for CrashState<f64> {}
 unsafe impl bytemuck::Pod for CrashState<f64> {}
 
-impl<T: Real> CrashState<T> {
+impl<T: Lane> CrashState<T> {
     /// Initial state: chair at its unloaded CG, occupant in posture, at rest.
     pub fn initial(s: &Setup<T>) -> Self {
         let z = T::zero();
@@ -100,6 +100,21 @@ impl<T: Real> CrashState<T> {
             occ_v: [z; 6],
             slip: [z; N_CONTACTS],
             time_s: -(s.dt * T::of(s.settle_steps as f64)),
+        }
+    }
+}
+
+impl<T: Lane> CrashState<T> {
+    /// Lane `i`'s state.
+    #[inline(always)]
+    pub fn lane(&self, i: usize) -> CrashState<T::Scalar> {
+        CrashState {
+            chair_q: std::array::from_fn(|j| self.chair_q[j].lane(i)),
+            chair_v: std::array::from_fn(|j| self.chair_v[j].lane(i)),
+            occ_q: std::array::from_fn(|j| self.occ_q[j].lane(i)),
+            occ_v: std::array::from_fn(|j| self.occ_v[j].lane(i)),
+            slip: std::array::from_fn(|j| self.slip[j].lane(i)),
+            time_s: self.time_s.lane(i),
         }
     }
 }
@@ -127,8 +142,9 @@ pub struct StepReport<T> {
     /// sphere clear of the box).
     pub obstacle_n: [T; N_OBSTACLE_PARTS],
     pub obstacle_speed: [T; N_OBSTACLE_PARTS],
-    /// `CONTACT_PARTS` code of each obstacle contact this step.
-    pub obstacle_part: [u32; N_OBSTACLE_PARTS],
+    /// `CONTACT_PARTS` code of each obstacle contact this step (a whole
+    /// number, in `T` so that it can differ by lane).
+    pub obstacle_part: [T; N_OBSTACLE_PARTS],
     pub floor_n: [T; N_FLOOR_PARTS],
     pub floor_speed: [T; N_FLOOR_PARTS],
     /// Force vectors on the occupant from the seat (cushion and front edge),
@@ -168,19 +184,79 @@ pub struct Trig<T> {
     pub chair: (T, T),
 }
 
-impl<T: Real> Trig<T> {
+impl<T: Lane> Trig<T> {
     #[inline(always)]
     pub fn of(st: &CrashState<T>) -> Self {
         let q = &st.occ_q;
         let pitch = st.chair_q[2];
         Trig {
             occ: [
-                (q[2].cos(), q[2].sin()),
-                (q[3].cos(), q[3].sin()),
-                (q[4].cos(), q[4].sin()),
-                (q[5].cos(), q[5].sin()),
+                q[2].cos_sin(),
+                q[3].cos_sin(),
+                q[4].cos_sin(),
+                q[5].cos_sin(),
             ],
-            chair: (pitch.cos(), pitch.sin()),
+            chair: pitch.cos_sin(),
+        }
+    }
+}
+
+impl<T: Lane> Trig<T> {
+    /// Lane `i`'s (cos, sin).
+    #[inline(always)]
+    pub fn lane(&self, i: usize) -> Trig<T::Scalar> {
+        Trig {
+            occ: std::array::from_fn(|j| (self.occ[j].0.lane(i), self.occ[j].1.lane(i))),
+            chair: (self.chair.0.lane(i), self.chair.1.lane(i)),
+        }
+    }
+}
+
+/// The fields of a [`StepReport`] the outcome tracker reads: the pulse,
+/// the occupant's accelerations, the ischial contact's position and the
+/// obstacle and floor contacts. The batch step copies them out of its
+/// report by name, so the rest of the report is never stored (a read of
+/// the whole report by a runtime lane index kept all of it in memory).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct TrackedReport<T> {
+    pub pulse_mps2: T,
+    pub occ_acc: [T; 6],
+    pub ischial_along_seat: T,
+    pub obstacle_n: [T; N_OBSTACLE_PARTS],
+    pub obstacle_speed: [T; N_OBSTACLE_PARTS],
+    pub obstacle_part: [T; N_OBSTACLE_PARTS],
+    pub floor_n: [T; N_FLOOR_PARTS],
+    pub floor_speed: [T; N_FLOOR_PARTS],
+}
+
+impl<T: Lane> TrackedReport<T> {
+    #[inline(always)]
+    pub fn of(r: &StepReport<T>) -> Self {
+        TrackedReport {
+            pulse_mps2: r.pulse_mps2,
+            occ_acc: r.occ_acc,
+            ischial_along_seat: r.ischial_along_seat,
+            obstacle_n: r.obstacle_n,
+            obstacle_speed: r.obstacle_speed,
+            obstacle_part: r.obstacle_part,
+            floor_n: r.floor_n,
+            floor_speed: r.floor_speed,
+        }
+    }
+
+    /// Lane `i` as a scalar [`StepReport`] (the untracked fields zero).
+    #[inline(always)]
+    pub fn lane(&self, i: usize) -> StepReport<T::Scalar> {
+        StepReport {
+            pulse_mps2: self.pulse_mps2.lane(i),
+            occ_acc: std::array::from_fn(|j| self.occ_acc[j].lane(i)),
+            ischial_along_seat: self.ischial_along_seat.lane(i),
+            obstacle_n: std::array::from_fn(|j| self.obstacle_n[j].lane(i)),
+            obstacle_speed: std::array::from_fn(|j| self.obstacle_speed[j].lane(i)),
+            obstacle_part: std::array::from_fn(|j| self.obstacle_part[j].lane(i)),
+            floor_n: std::array::from_fn(|j| self.floor_n[j].lane(i)),
+            floor_speed: std::array::from_fn(|j| self.floor_speed[j].lane(i)),
+            ..Default::default()
         }
     }
 }
@@ -196,7 +272,7 @@ struct OccFrame<T> {
     knee: V2<T>,
 }
 
-impl<T: Real> OccFrame<T> {
+impl<T: Lane> OccFrame<T> {
     /// From the state's coordinates and (cos, sin) of its segment angles.
     #[inline(always)]
     fn new(s: &Setup<T>, q: &[T; 6], v: &[T; 6], cs: [(T, T); 4]) -> Self {
@@ -243,7 +319,7 @@ struct ChairFrame<T> {
     s: T,
 }
 
-impl<T: Real> ChairFrame<T> {
+impl<T: Lane> ChairFrame<T> {
     #[inline(always)]
     fn point(&self, r: V2<T>) -> (V2<T>, V2<T>, V2<T>) {
         let rr = r.rot(self.c, self.s);
@@ -274,13 +350,39 @@ struct Forces<T> {
     elastic: T,
 }
 
-impl<T: Real> Forces<T> {
+impl<T: Lane> Forces<T> {
     #[inline(always)]
     fn on_occ(&mut self, pt: &OccPoint<T>, f: V2<T>) {
         self.occ[0] = self.occ[0] + f.x;
         self.occ[1] = self.occ[1] + f.z;
         self.occ[pt.a1] = self.occ[pt.a1] + pt.w1.dot(f);
         self.occ[pt.a2] = self.occ[pt.a2] + pt.w2.dot(f);
+    }
+    /// [`Forces::on_occ`] in the lanes where `m` (a scalar: when `m`).
+    #[inline(always)]
+    fn on_occ_where(&mut self, m: T::Mask, pt: &OccPoint<T>, f: V2<T>) {
+        let mut with = Forces {
+            occ: self.occ,
+            chair: self.chair,
+            elastic: self.elastic,
+        };
+        with.on_occ(pt, f);
+        for i in 0..6 {
+            self.occ[i] = T::select(m, with.occ[i], self.occ[i]);
+        }
+    }
+    /// [`Forces::on_chair`] in the lanes where `m`.
+    #[inline(always)]
+    fn on_chair_where(&mut self, m: T::Mask, w: V2<T>, f: V2<T>) {
+        let mut with = Forces {
+            occ: self.occ,
+            chair: self.chair,
+            elastic: self.elastic,
+        };
+        with.on_chair(w, f);
+        for i in 0..3 {
+            self.chair[i] = T::select(m, with.chair[i], self.chair[i]);
+        }
     }
     #[inline(always)]
     fn on_chair(&mut self, w: V2<T>, f: V2<T>) {
@@ -295,7 +397,7 @@ impl<T: Real> Forces<T> {
 /// tangential sliding velocity `vt` (m/s). Returns (N ≥ 0, F_t along the
 /// tangent) and updates the element's elastic displacement `slip`.
 #[inline(always)]
-fn contact_force<T: Real>(
+fn contact_force<T: Lane>(
     depth: T,
     depth_rate: T,
     vt: T,
@@ -306,7 +408,8 @@ fn contact_force<T: Real>(
     elastic: &mut T,
 ) -> (T, T) {
     let z = T::zero();
-    if depth <= z || depth > max_depth {
+    let off = depth.le(z) | depth.gt(max_depth);
+    if off.all() {
         *slip = z;
         return (z, z);
     }
@@ -317,10 +420,13 @@ fn contact_force<T: Real>(
     let trial = -k * u - law.damping * vt;
     let ft = trial.max(-cap).min(cap);
     // Sliding: re-anchor so the spring alone carries the capped force.
-    *slip = if trial.abs() > cap { -ft / k } else { u };
+    let anchored = T::choose(trial.abs().gt(cap), || -ft / k, || u);
     let half = T::of(0.5);
-    *elastic = *elastic + half * k * (depth * depth + *slip * *slip);
-    (normal, ft)
+    let stored = *elastic + half * k * (depth * depth + anchored * anchored);
+    // Lanes out of contact (none, for a scalar past the return above).
+    *slip = T::select(off, z, anchored);
+    *elastic = T::select(off, *elastic, stored);
+    (T::select(off, z, normal), T::select(off, z, ft))
 }
 
 /// One contact's result: normal force, friction force (along the surface
@@ -336,7 +442,7 @@ struct Hit<T> {
 /// Contact of an occupant point with a chair surface.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn chair_surface_contact<T: Real>(
+fn chair_surface_contact<T: Lane>(
     chair: &ChairFrame<T>,
     surf: &Surface<T>,
     pt: &OccPoint<T>,
@@ -349,12 +455,8 @@ fn chair_surface_contact<T: Real>(
     let (o, t, n) = chair.surface(surf);
     let rel = pt.p - o;
     let along = rel.dot(t);
-    let inside = along >= T::zero() && along <= surf.length;
-    let depth = if inside && enable > T::zero() {
-        -rel.dot(n)
-    } else {
-        -T::one()
-    };
+    let inside = along.ge(T::zero()) & along.le(surf.length);
+    let depth = T::choose(inside & enable.gt(T::zero()), || -rel.dot(n), || -T::one());
     let (vc, wc) = chair.at(pt.p);
     let vrel = pt.v - vc;
     let (nf, ft) = contact_force(
@@ -383,7 +485,7 @@ fn chair_surface_contact<T: Real>(
 /// in the segment's initial frame).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn edge_contact<T: Real>(
+fn edge_contact<T: Lane>(
     chair: &ChairFrame<T>,
     edge: V2<T>,
     fr: &OccFrame<T>,
@@ -442,7 +544,7 @@ struct FaceProbe<T> {
 }
 
 #[inline(always)]
-fn face_probe<T: Real>(
+fn face_probe<T: Lane>(
     fr: &OccFrame<T>,
     seg: usize,
     face: &Surface<T>,
@@ -456,8 +558,8 @@ fn face_probe<T: Real>(
     let o = fr.point(seg, face.origin);
     let rel = p - o.p;
     let along = rel.dot(tangent);
-    let on_face = along >= z && along <= face.length && enable > z;
-    let depth = if on_face { -rel.dot(normal) } else { -T::one() };
+    let on_face = along.ge(z) & along.le(face.length) & enable.gt(z);
+    let depth = T::choose(on_face, || -rel.dot(normal), || -T::one());
     let under = fr.point(
         seg,
         face.origin + face.tangent * along.max(z).min(face.length),
@@ -474,12 +576,14 @@ fn face_probe<T: Real>(
 /// Sphere (centre `c`, radius `r`) against the axis-aligned box: depth and
 /// outward normal, exact signed distance outside and nearest face inside.
 #[inline(always)]
-fn box_depth<T: Real>(c: V2<T>, r: T, b: &ObstacleBox<T>) -> (T, V2<T>) {
+fn box_depth<T: Lane>(c: V2<T>, r: T, b: &ObstacleBox<T>) -> (T, V2<T>) {
     let q = v2(c.x.max(b.x0).min(b.x1), c.z.max(b.z0).min(b.z1));
     let d = c - q;
     let dist = d.norm();
-    if dist > T::of(1e-9) {
-        return (r - dist, d * (T::one() / dist));
+    let outside = dist.gt(T::of(1e-9));
+    let apart = || (r - dist, d * (T::one() / dist));
+    if outside.all() {
+        return apart();
     }
     let faces = [c.x - b.x0, b.x1 - c.x, c.z - b.z0, b.z1 - c.z];
     let normals = [
@@ -488,13 +592,22 @@ fn box_depth<T: Real>(c: V2<T>, r: T, b: &ObstacleBox<T>) -> (T, V2<T>) {
         v2(T::zero(), -T::one()),
         v2(T::zero(), T::one()),
     ];
-    let mut best = 0;
+    // The first face of least depth (strict `<`, as an index search).
+    let mut best = faces[0];
+    let mut best_normal = normals[0];
     for i in 1..4 {
-        if faces[i] < faces[best] {
-            best = i;
-        }
+        let nearer = faces[i].lt(best);
+        best = T::select(nearer, faces[i], best);
+        best_normal = V2::select(nearer, normals[i], best_normal);
     }
-    (r + faces[best], normals[best])
+    if !outside.any() {
+        return (r + best, best_normal);
+    }
+    let (depth, normal) = apart();
+    (
+        T::select(outside, depth, r + best),
+        V2::select(outside, normal, best_normal),
+    )
 }
 
 /// Whether a sphere (centre `c`, radius `r`) is certainly clear of the box:
@@ -504,67 +617,76 @@ fn box_depth<T: Real>(c: V2<T>, r: T, b: &ObstacleBox<T>) -> (T, V2<T>) {
 /// finite, so that depth's contact adds exactly nothing: a zero force along
 /// a finite normal on a finite lever.
 #[inline(always)]
-fn box_clear<T: Real>(c: V2<T>, r: T, b: &ObstacleBox<T>) -> bool {
+fn box_clear<T: Lane>(c: V2<T>, r: T, b: &ObstacleBox<T>) -> T::Mask {
     let q = v2(c.x.max(b.x0).min(b.x1), c.z.max(b.z0).min(b.z1));
     let d = c - q;
     let d2 = d.dot(d);
-    d2 > r * r * T::of(1.0201) && d2 < T::infinity()
+    d2.gt(r * r * T::of(1.0201)) & d2.lt(T::infinity())
 }
 
 /// Force–deflection law: linear, or the tabulated CSV law (linear
 /// interpolation, extrapolated with the last slope).
 #[inline(always)]
-fn obstacle_elastic<T: Real>(depth: T, s: &Setup<T>, tables: &Tables<T>) -> T {
+fn obstacle_elastic<T: Lane>(depth: T, s: &Setup<T>, tables: &Tables<T::Scalar>) -> T {
     if !s.obstacle_tabulated {
         return s.obstacle_law.stiffness * depth;
     }
     let d = &tables.law_deflection_m;
     let fo = &tables.law_force_n;
     let n = d.len();
-    let mut i = 1;
-    while i < n - 1 && d[i] < depth {
-        i += 1;
-    }
-    let slope = (fo[i] - fo[i - 1]) / (d[i] - d[i - 1]);
-    fo[i - 1] + slope * (depth - d[i - 1])
+    // A table search per lane: lanes stop at different rows.
+    T::from_fn(|lane| {
+        let depth = depth.lane(lane);
+        let mut i = 1;
+        while i < n - 1 && d[i] < depth {
+            i += 1;
+        }
+        let slope = (fo[i] - fo[i - 1]) / (d[i] - d[i - 1]);
+        fo[i - 1] + slope * (depth - d[i - 1])
+    })
 }
 
 /// Tension-only spring from a vehicle anchor to a body point; returns the
 /// force on the body and the tension.
 #[inline(always)]
-fn tether_force<T: Real>(t: &Tether<T>, p: V2<T>, v: V2<T>, elastic: &mut T) -> (V2<T>, T) {
+fn tether_force<T: Lane>(t: &Tether<T>, p: V2<T>, v: V2<T>, elastic: &mut T) -> (V2<T>, T) {
     let d = t.anchor - p;
     let len = d.norm().max(T::of(1e-9));
     let u = d * (T::one() / len);
     let stretch = len - t.free_length;
-    if stretch <= T::zero() || t.on <= T::zero() {
+    let slack = stretch.le(T::zero()) | t.on.le(T::zero());
+    if slack.all() {
         return (V2::zero(), T::zero());
     }
     let rate = -v.dot(u);
     let tension =
         (t.stiffness * stretch + T::of(super::geometry::BELT_DAMPING) * rate).max(T::zero());
-    *elastic = *elastic + T::of(0.5) * t.stiffness * stretch * stretch;
-    (u * tension, tension)
+    let stored = *elastic + T::of(0.5) * t.stiffness * stretch * stretch;
+    *elastic = T::select(slack, *elastic, stored);
+    let tension = T::select(slack, T::zero(), tension);
+    (V2::select(slack, V2::zero(), u * tension), tension)
 }
 
 /// Joint torque: linear spring and damper about the seated posture plus
 /// one-sided stops. Returns (torque on the distal segment, elastic energy).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn joint_torque<T: Real>(theta: T, omega: T, k: T, c: T, flex: T, ext: T, ks: T, cs: T) -> (T, T) {
+fn joint_torque<T: Lane>(theta: T, omega: T, k: T, c: T, flex: T, ext: T, ks: T, cs: T) -> (T, T) {
     let z = T::zero();
     let half = T::of(0.5);
     let mut tau = -k * theta - c * omega;
     let mut e = half * k * theta * theta;
     let over = theta - flex;
-    if over > z {
-        tau = tau + (-ks * over - cs * omega).min(z);
-        e = e + half * ks * over * over;
+    let past_flex = over.gt(z);
+    if past_flex.any() {
+        tau = T::select(past_flex, tau + (-ks * over - cs * omega).min(z), tau);
+        e = T::select(past_flex, e + half * ks * over * over, e);
     }
     let under = theta - ext;
-    if under < z {
-        tau = tau + (-ks * under - cs * omega).max(z);
-        e = e + half * ks * under * under;
+    let past_ext = under.lt(z);
+    if past_ext.any() {
+        tau = T::select(past_ext, tau + (-ks * under - cs * omega).max(z), tau);
+        e = T::select(past_ext, e + half * ks * under * under, e);
     }
     (tau, e)
 }
@@ -580,7 +702,7 @@ fn joint_torque<T: Real>(theta: T, omega: T, k: T, c: T, flex: T, ext: T, ks: T,
 /// (a loop over a runtime `j` kept it in memory). The arithmetic and its
 /// order are the plain `for j in 0..N` loop's.
 #[inline(always)]
-fn cholesky_factor<T: Real, const N: usize>(m: &mut [[T; N]; N]) {
+fn cholesky_factor<T: Lane, const N: usize>(m: &mut [[T; N]; N]) {
     const { assert!(N <= 6) };
     cholesky_column::<T, N, 0>(m);
     cholesky_column::<T, N, 1>(m);
@@ -592,7 +714,7 @@ fn cholesky_factor<T: Real, const N: usize>(m: &mut [[T; N]; N]) {
 
 /// Column `J` of [`cholesky_factor`] (nothing when `J ≥ N`).
 #[inline(always)]
-fn cholesky_column<T: Real, const N: usize, const J: usize>(m: &mut [[T; N]; N]) {
+fn cholesky_column<T: Lane, const N: usize, const J: usize>(m: &mut [[T; N]; N]) {
     if J >= N {
         return;
     }
@@ -631,7 +753,7 @@ fn cholesky_column<T: Real, const N: usize, const J: usize>(m: &mut [[T; N]; N])
 /// difference below 2 ulp), which is the one change of rounding in the
 /// step; the entries of L below the diagonal were always s·(1/d).
 #[inline(always)]
-fn cholesky_solve<T: Real, const N: usize>(m: &[[T; N]; N], b: &mut [T; N]) {
+fn cholesky_solve<T: Lane, const N: usize>(m: &[[T; N]; N], b: &mut [T; N]) {
     const { assert!(N <= 6) };
     forward_row::<T, N, 0>(m, b);
     forward_row::<T, N, 1>(m, b);
@@ -649,14 +771,16 @@ fn cholesky_solve<T: Real, const N: usize>(m: &[[T; N]; N], b: &mut [T; N]) {
 
 /// Row `I` of the forward substitution L y = b (nothing when `I ≥ N`).
 #[inline(always)]
-fn forward_row<T: Real, const N: usize, const I: usize>(m: &[[T; N]; N], b: &mut [T; N]) {
+fn forward_row<T: Lane, const N: usize, const I: usize>(m: &[[T; N]; N], b: &mut [T; N]) {
     if I >= N {
         return;
     }
     let mut s = b[I];
     for k in 0..I {
         // L[1][0] = +0 (see `cholesky_solve`): nothing to subtract.
-        if I == 1 && k == 0 && b[0].is_finite() {
+        if I == 1 && k == 0 {
+            let skip = b[0].is_finite();
+            s = T::choose(skip, || s, || s - m[I][k] * b[k]);
             continue;
         }
         s = s - m[I][k] * b[k];
@@ -666,14 +790,16 @@ fn forward_row<T: Real, const N: usize, const I: usize>(m: &[[T; N]; N], b: &mut
 
 /// Row `I` of the back substitution Lᵀ x = y (nothing when `I ≥ N`).
 #[inline(always)]
-fn back_row<T: Real, const N: usize, const I: usize>(m: &[[T; N]; N], b: &mut [T; N]) {
+fn back_row<T: Lane, const N: usize, const I: usize>(m: &[[T; N]; N], b: &mut [T; N]) {
     if I >= N {
         return;
     }
     let mut s = b[I];
     for k in (I + 1)..N {
         // L[1][0] = +0 (see `cholesky_solve`): nothing to subtract.
-        if I == 0 && k == 1 && b[1].is_finite() {
+        if I == 0 && k == 1 {
+            let skip = b[1].is_finite();
+            s = T::choose(skip, || s, || s - m[k][I] * b[k]);
             continue;
         }
         s = s - m[k][I] * b[k];
@@ -683,7 +809,7 @@ fn back_row<T: Real, const N: usize, const I: usize>(m: &[[T; N]; N], b: &mut [T
 
 /// CG of each segment as an occupant point (position, velocity, Jacobian).
 #[inline(always)]
-fn segment_cgs<T: Real>(s: &Setup<T>, fr: &OccFrame<T>) -> [OccPoint<T>; 4] {
+fn segment_cgs<T: Lane>(s: &Setup<T>, fr: &OccFrame<T>) -> [OccPoint<T>; 4] {
     [
         fr.point(PELVIS, s.cg[PELVIS]),
         fr.point(TORSO, s.cg[TORSO]),
@@ -695,7 +821,7 @@ fn segment_cgs<T: Real>(s: &Setup<T>, fr: &OccFrame<T>) -> [OccPoint<T>; 4] {
 /// The occupant mass matrix at q, M = Σ m Jᵀ J + Σ I eeᵀ, from the segment
 /// CG Jacobians `cgs` ([`segment_cgs`]).
 #[inline(always)]
-fn occupant_inertia<T: Real>(s: &Setup<T>, cgs: &[OccPoint<T>; 4]) -> [[T; 6]; 6] {
+fn occupant_inertia<T: Lane>(s: &Setup<T>, cgs: &[OccPoint<T>; 4]) -> [[T; 6]; 6] {
     let z = T::zero();
     let mut m = [[z; 6]; 6];
     // Segment by segment in order, each a call with a constant `seg`: the
@@ -715,7 +841,7 @@ fn occupant_inertia<T: Real>(s: &Setup<T>, cgs: &[OccPoint<T>; 4]) -> [[T; 6]; 6
 
 /// Segment `seg`'s term of [`occupant_inertia`]: m Jᵀ J + I eeᵀ.
 #[inline(always)]
-fn segment_inertia<T: Real>(s: &Setup<T>, seg: usize, pt: &OccPoint<T>, m: &mut [[T; 6]; 6]) {
+fn segment_inertia<T: Lane>(s: &Setup<T>, seg: usize, pt: &OccPoint<T>, m: &mut [[T; 6]; 6]) {
     let ms = s.seg_mass[seg];
     let cols = [(pt.a1, pt.w1), (pt.a2, pt.w2)];
     m[0][0] = m[0][0] + ms;
@@ -733,7 +859,7 @@ fn segment_inertia<T: Real>(s: &Setup<T>, seg: usize, pt: &OccPoint<T>, m: &mut 
 /// Adds the velocity-product forces at (q, v) and the body-load forces for
 /// load per unit mass `b` (gravity + crash pulse) into `q_force`.
 #[inline(always)]
-fn occupant_loads<T: Real>(
+fn occupant_loads<T: Lane>(
     s: &Setup<T>,
     fr: &OccFrame<T>,
     cgs: &[OccPoint<T>; 4],
@@ -749,7 +875,7 @@ fn occupant_loads<T: Real>(
 
 /// Segment `seg`'s term of [`occupant_loads`].
 #[inline(always)]
-fn segment_load<T: Real>(
+fn segment_load<T: Lane>(
     s: &Setup<T>,
     fr: &OccFrame<T>,
     seg: usize,
@@ -775,20 +901,24 @@ fn segment_load<T: Real>(
 /// One scenario's body load per unit mass at time `t` (model frame, m/s²),
 /// and the pulse value.
 #[inline(always)]
-pub fn body_load<T: Real>(s: &Setup<T>, t: T, tables: &Tables<T>) -> (V2<T>, T) {
-    let a = if t >= T::zero() {
-        s.pulse.at(t, tables)
-    } else {
-        T::zero()
-    };
+pub fn body_load<T: Lane>(s: &Setup<T>, t: T, tables: &Tables<T::Scalar>) -> (V2<T>, T) {
+    // Lane by lane: the pulse shapes are branches on the time.
+    let a = T::from_fn(|i| {
+        let t = t.lane(i);
+        if t >= <T::Scalar as num_traits::Zero>::zero() {
+            s.pulse.lane(i).at(t, tables)
+        } else {
+            <T::Scalar as num_traits::Zero>::zero()
+        }
+    });
     (s.gravity + v2(s.facing * a, T::zero()), a)
 }
 
 /// Computes forces and accelerations at the current state.
-pub fn accelerations<T: Real>(
+pub fn accelerations<T: Lane>(
     s: &Setup<T>,
     st: &mut CrashState<T>,
-    tables: &Tables<T>,
+    tables: &Tables<T::Scalar>,
 ) -> StepReport<T> {
     let trig = Trig::of(st);
     accelerations_at(s, st, tables, &trig)
@@ -796,10 +926,10 @@ pub fn accelerations<T: Real>(
 
 /// [`accelerations`] given the state's [`Trig`].
 #[inline(always)]
-fn accelerations_at<T: Real>(
+fn accelerations_at<T: Lane>(
     s: &Setup<T>,
     st: &mut CrashState<T>,
-    tables: &Tables<T>,
+    tables: &Tables<T::Scalar>,
     trig: &Trig<T>,
 ) -> StepReport<T> {
     let z = T::zero();
@@ -820,12 +950,13 @@ fn accelerations_at<T: Real>(
     let cgs = segment_cgs(s, &fr);
     let mut m = occupant_inertia(s, &cgs);
     for i in 0..6 {
-        if s.occ_free[i] <= z {
+        let pinned = s.occ_free[i].le(z);
+        if pinned.any() {
             for j in 0..6 {
-                m[i][j] = z;
-                m[j][i] = z;
+                m[i][j] = T::select(pinned, z, m[i][j]);
+                m[j][i] = T::select(pinned, z, m[j][i]);
             }
-            m[i][i] = T::one();
+            m[i][i] = T::select(pinned, T::one(), m[i][i]);
         }
     }
     let fold = |i: usize| i.min(2);
@@ -846,10 +977,14 @@ fn accelerations_at<T: Real>(
         chair: [z; 3],
         elastic: z,
     };
-    let mut rep = StepReport {
-        pulse_mps2: pulse,
-        ..Default::default()
-    };
+    // The report is built from locals at the end, not filled in from a
+    // default: a default-initialised report of lanes stayed in memory as a
+    // whole (a memset every step) where the locals' unread parts are dropped.
+    let mut obstacle_n = [z; N_OBSTACLE_PARTS];
+    let mut obstacle_speed = [z; N_OBSTACLE_PARTS];
+    let mut obstacle_part = [z; N_OBSTACLE_PARTS];
+    let mut floor_n = [z; N_FLOOR_PARTS];
+    let mut floor_speed = [z; N_FLOOR_PARTS];
     let slip = &mut st.slip;
     let up = v2(z, T::one());
 
@@ -894,21 +1029,22 @@ fn accelerations_at<T: Real>(
         &mut f,
         &mut el,
     );
-    rep.rear_wheel_n = nr;
-    rep.castor_n = nc;
-    rep.wheel_friction_n = fr_r + fr_c;
-    rep.rear_wheel_force = v2(fr_r, nr);
-    rep.castor_force = v2(fr_c, nc);
-    rep.rear_wheel_at = rear_p;
-    rep.castor_at = castor_p;
-    rep.frame_floor_n = ne + nb;
+    let rear_wheel_n = nr;
+    let castor_n = nc;
+    let wheel_friction_n = fr_r + fr_c;
+    let rear_wheel_force = v2(fr_r, nr);
+    let castor_force = v2(fr_c, nc);
+    let rear_wheel_at = rear_p;
+    let castor_at = castor_p;
+    let frame_floor_n = ne + nb;
 
     // Tie-down straps and chair body load.
+    let mut tiedown_n = z;
     for tether in [&s.tiedown_rear, &s.tiedown_front] {
         let (p, v, w) = chair.point(tether.point);
         let (force, tension) = tether_force(tether, p, v, &mut el);
         f.on_chair(w, force);
-        rep.tiedown_n = rep.tiedown_n + tension;
+        tiedown_n = tiedown_n + tension;
     }
     f.chair[0] = f.chair[0] + s.chair_mass * b.x;
     f.chair[1] = f.chair[1] + s.chair_mass * b.z;
@@ -942,10 +1078,10 @@ fn accelerations_at<T: Real>(
         dt,
         &mut f,
     );
-    rep.seat_normal_n = h1.normal + h2.normal;
-    rep.seat_friction_n = h1.friction + h2.friction;
-    rep.seat_force = h1.force + h2.force;
-    rep.ischial_along_seat = h1.along;
+    let seat_normal_n = h1.normal + h2.normal;
+    let seat_friction_n = h1.friction + h2.friction;
+    let seat_force = h1.force + h2.force;
+    let ischial_along_seat = h1.along;
     // The three back contacts in order, written out: constant segment and
     // slot indices keep the force accumulators in registers (a loop over
     // them made the indices runtime values, which kept them in memory).
@@ -968,9 +1104,11 @@ fn accelerations_at<T: Real>(
         back!(TORSO, s.lumbar, C_BACK_LUMBAR),
         back!(TORSO, s.upper_back, C_BACK_UPPER),
     ];
+    let mut back_normal_n = z;
+    let mut back_force = V2::zero();
     for h in &hits {
-        rep.back_normal_n = rep.back_normal_n + h.normal;
-        rep.back_force += h.force;
+        back_normal_n = back_normal_n + h.normal;
+        back_force += h.force;
     }
     let heel = fr.point(SHANK, s.heel);
     let ball = fr.point(SHANK, s.ball);
@@ -1010,9 +1148,9 @@ fn accelerations_at<T: Real>(
         dt,
         &mut f,
     );
-    rep.foot_normal_n = hh.normal + hb.normal + he.normal;
-    rep.foot_friction_n = hh.friction + hb.friction + he.friction;
-    rep.foot_force = hh.force + hb.force + he.force;
+    let foot_normal_n = hh.normal + hb.normal + he.normal;
+    let foot_friction_n = hh.friction + hb.friction + he.friction;
+    let foot_force = hh.force + hb.force + he.force;
 
     // --- Restraints. ---
     let lap_pt = fr.point(PELVIS, s.lap_belt.point);
@@ -1021,8 +1159,8 @@ fn accelerations_at<T: Real>(
     let sb_pt = fr.point(TORSO, s.shoulder_belt.point);
     let (sb_f, sb_t) = tether_force(&s.shoulder_belt, sb_pt.p, sb_pt.v, &mut el);
     f.on_occ(&sb_pt, sb_f);
-    rep.lap_belt_n = lap_t;
-    rep.shoulder_belt_n = sb_t;
+    let lap_belt_n = lap_t;
+    let shoulder_belt_n = sb_t;
 
     // --- Secondary collision with the obstacle (vehicle-fixed box). ---
     let head = fr.point(HEAD, s.cg[HEAD]);
@@ -1045,21 +1183,24 @@ fn accelerations_at<T: Real>(
         sphere!(4, toe, s.radius_toe),
     ];
     for (i, (nf, rate)) in spheres.into_iter().enumerate() {
-        rep.obstacle_n[i] = nf;
-        rep.obstacle_speed[i] = rate;
-        rep.obstacle_part[i] = OBSTACLE_SPHERE_CODES[i];
+        obstacle_n[i] = nf;
+        obstacle_speed[i] = rate;
+        obstacle_part[i] = T::of(OBSTACLE_SPHERE_CODES[i] as f64);
     }
     {
         let (edge_p, edge_v, edge_w) = chair.point(s.plate_edge);
         let i = N_OBSTACLE_SPHERES - 1;
-        let (nf, rate) = if box_clear(edge_p, T::of(0.02), &s.obstacle) {
+        let clear = box_clear(edge_p, T::of(0.02), &s.obstacle);
+        let (nf, rate) = if clear.all() {
             slip[C_OBSTACLE + i] = z;
             (z, z)
         } else {
             let (depth, n) = box_depth(edge_p, T::of(0.02), &s.obstacle);
-            let depth = if s.obstacle_on > z { depth } else { -T::one() };
+            let depth = T::select(s.obstacle_on.gt(z), depth, -T::one());
             let t = n.perp();
             let rate = -edge_v.dot(n);
+            let mut edge_slip = slip[C_OBSTACLE + i];
+            let mut elastic = f.elastic;
             let (nf, ft) = obstacle_contact(
                 depth,
                 rate,
@@ -1067,16 +1208,19 @@ fn accelerations_at<T: Real>(
                 &s.obstacle_law,
                 s,
                 tables,
-                &mut slip[C_OBSTACLE + i],
+                &mut edge_slip,
                 dt,
-                &mut f.elastic,
+                &mut elastic,
             );
-            f.on_chair(edge_w, n * nf + t * ft);
-            (nf, rate)
+            // Lanes clear of the box skip the contact, as a scalar does.
+            slip[C_OBSTACLE + i] = T::select(clear, z, edge_slip);
+            f.elastic = T::select(clear, f.elastic, elastic);
+            f.on_chair_where(!clear, edge_w, n * nf + t * ft);
+            (T::select(clear, z, nf), T::select(clear, z, rate))
         };
-        rep.obstacle_n[i] = nf;
-        rep.obstacle_speed[i] = rate;
-        rep.obstacle_part[i] = OBSTACLE_SPHERE_CODES[i];
+        obstacle_n[i] = nf;
+        obstacle_speed[i] = rate;
+        obstacle_part[i] = T::of(OBSTACLE_SPHERE_CODES[i] as f64);
     }
     // The box's near-face edges (a table's front edge, a seat back's top)
     // against the front of the torso: the chest and abdomen spheres alone
@@ -1092,11 +1236,11 @@ fn accelerations_at<T: Real>(
             let probe = face_probe(&fr, seg, face, *corner, s.obstacle_on);
             // Deeper than any deflection the obstacle law can reach: the
             // corner is on the far side of the body surface, not in it.
-            let depth = if probe.depth > T::of(MAX_EDGE_DEFLECTION_M) {
-                -T::one()
-            } else {
-                probe.depth
-            };
+            let depth = T::select(
+                probe.depth.gt(T::of(MAX_EDGE_DEFLECTION_M)),
+                -T::one(),
+                probe.depth,
+            );
             // The corner is fixed: the closing rate is the body's.
             let rate = probe.point.v.dot(probe.normal);
             let (nf, ft) = obstacle_contact(
@@ -1112,14 +1256,14 @@ fn accelerations_at<T: Real>(
             );
             // Force on the body: against its outward normal.
             f.on_occ(&probe.point, -(probe.normal * nf + probe.tangent * ft));
-            rep.obstacle_n[i] = nf;
-            rep.obstacle_speed[i] = rate;
+            obstacle_n[i] = nf;
+            obstacle_speed[i] = rate;
             // Lower half of the torso front: abdomen; upper half: chest.
-            rep.obstacle_part[i] = if probe.along < T::of(0.5) * face.length {
-                3
-            } else {
-                2
-            };
+            obstacle_part[i] = T::select(
+                probe.along.lt(T::of(0.5) * face.length),
+                T::of(3.0),
+                T::of(2.0),
+            );
         }
     }
 
@@ -1139,8 +1283,8 @@ fn accelerations_at<T: Real>(
         floor!(4, buttock, s.radius_buttock),
     ];
     for (i, (nf, rate)) in floors.into_iter().enumerate() {
-        rep.floor_n[i] = nf;
-        rep.floor_speed[i] = rate;
+        floor_n[i] = nf;
+        floor_speed[i] = rate;
     }
 
     // --- Joints. ---
@@ -1182,64 +1326,91 @@ fn accelerations_at<T: Real>(
     f.occ[3] = f.occ[3] - tn;
     f.occ[5] = f.occ[5] + tk;
     f.occ[2] = f.occ[2] - tk;
-    rep.elastic_j = f.elastic + el + el_l + el_n + el_k;
+    let elastic_j = f.elastic + el + el_l + el_n + el_k;
 
     // --- Solve. ---
     let mut qf = f.occ;
     occupant_loads(s, &fr, &cgs, b, &mut qf);
     for i in 0..6 {
-        if s.occ_free[i] <= z {
-            qf[i] = z;
-        }
+        qf[i] = T::select(s.occ_free[i].le(z), z, qf[i]);
     }
-    if s.rigid {
+    let occ_acc = if s.rigid {
         let mut br = [z; 3];
         for i in 0..6 {
             br[fold(i)] = br[fold(i)] + qf[i];
         }
         cholesky_solve(&mr, &mut br);
-        rep.occ_acc = [br[0], br[1], br[2], br[2], br[2], br[2]];
+        [br[0], br[1], br[2], br[2], br[2], br[2]]
     } else {
         cholesky_solve(&m, &mut qf);
-        rep.occ_acc = qf;
-    }
+        qf
+    };
     let free = s.chair_free;
-    rep.chair_acc = [
+    let chair_acc = [
         f.chair[0] / s.chair_mass * free,
         f.chair[1] / s.chair_mass * free,
         f.chair[2] / s.chair_inertia * free,
     ];
-    rep
+    StepReport {
+        pulse_mps2: pulse,
+        occ_acc,
+        chair_acc,
+        seat_normal_n,
+        seat_friction_n,
+        back_normal_n,
+        foot_normal_n,
+        foot_friction_n,
+        rear_wheel_n,
+        castor_n,
+        wheel_friction_n,
+        frame_floor_n,
+        lap_belt_n,
+        shoulder_belt_n,
+        tiedown_n,
+        obstacle_n,
+        obstacle_speed,
+        obstacle_part,
+        floor_n,
+        floor_speed,
+        seat_force,
+        back_force,
+        foot_force,
+        rear_wheel_force,
+        castor_force,
+        rear_wheel_at,
+        castor_at,
+        ischial_along_seat,
+        elastic_j,
+    }
 }
 
 /// An occupant contact sphere (centre `pt`, radius `r`) against the
 /// obstacle box: applies the force, returns (N, closing rate); (0, 0)
 /// without the rest of the work when the sphere is clear of the box.
 #[inline(always)]
-fn obstacle_sphere<T: Real>(
+fn obstacle_sphere<T: Lane>(
     s: &Setup<T>,
-    tables: &Tables<T>,
+    tables: &Tables<T::Scalar>,
     pt: &OccPoint<T>,
     r: T,
     slip: &mut T,
     f: &mut Forces<T>,
 ) -> (T, T) {
-    if box_clear(pt.p, r, &s.obstacle) {
+    let clear = box_clear(pt.p, r, &s.obstacle);
+    if clear.all() {
         *slip = T::zero();
         return (T::zero(), T::zero());
     }
     let (depth, n) = box_depth(pt.p, r, &s.obstacle);
-    let depth = if s.obstacle_on > T::zero() {
-        depth
-    } else {
-        -T::one()
-    };
+    let depth = T::select(s.obstacle_on.gt(T::zero()), depth, -T::one());
     let t = n.perp();
     let rate = -pt.v.dot(n);
     let law = ContactLaw {
         stiffness: s.obstacle_law.stiffness,
         ..s.obstacle_law
     };
+    let mut sphere_slip = *slip;
+    let mut elastic = f.elastic;
     let (nf, ft) = obstacle_contact(
         depth,
         rate,
@@ -1247,18 +1418,25 @@ fn obstacle_sphere<T: Real>(
         &law,
         s,
         tables,
-        slip,
+        &mut sphere_slip,
         s.dt,
-        &mut f.elastic,
+        &mut elastic,
     );
-    f.on_occ(pt, n * nf + t * ft);
-    (nf, rate)
+    // Lanes clear of the box skip the contact, as a scalar does (for a
+    // scalar, `clear` is false here).
+    *slip = T::select(clear, T::zero(), sphere_slip);
+    f.elastic = T::select(clear, f.elastic, elastic);
+    f.on_occ_where(!clear, pt, n * nf + t * ft);
+    (
+        T::select(clear, T::zero(), nf),
+        T::select(clear, T::zero(), rate),
+    )
 }
 
 /// An occupant contact sphere (centre `pt`, radius `r`) on the floor:
 /// applies the force, returns (N, closing rate).
 #[inline(always)]
-fn floor_part<T: Real>(
+fn floor_part<T: Lane>(
     s: &Setup<T>,
     pt: &OccPoint<T>,
     r: T,
@@ -1284,19 +1462,20 @@ fn floor_part<T: Real>(
 /// Obstacle contact: the force–deflection law plus damping, and friction.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn obstacle_contact<T: Real>(
+fn obstacle_contact<T: Lane>(
     depth: T,
     rate: T,
     vt: T,
     law: &ContactLaw<T>,
     s: &Setup<T>,
-    tables: &Tables<T>,
+    tables: &Tables<T::Scalar>,
     slip: &mut T,
     dt: T,
     elastic: &mut T,
 ) -> (T, T) {
     let z = T::zero();
-    if depth <= z {
+    let off = depth.le(z);
+    if off.all() {
         *slip = z;
         return (z, z);
     }
@@ -1306,15 +1485,21 @@ fn obstacle_contact<T: Real>(
     let u = *slip + vt * dt;
     let trial = -k * u - law.damping * vt;
     let ft = trial.max(-cap).min(cap);
-    *slip = if trial.abs() > cap { -ft / k } else { u };
-    *elastic = *elastic + T::of(0.5) * (normal.min(k * depth) * depth + k * *slip * *slip);
-    (normal, ft)
+    let anchored = T::choose(trial.abs().gt(cap), || -ft / k, || u);
+    let stored = *elastic + T::of(0.5) * (normal.min(k * depth) * depth + k * anchored * anchored);
+    *slip = T::select(off, z, anchored);
+    *elastic = T::select(off, *elastic, stored);
+    (T::select(off, z, normal), T::select(off, z, ft))
 }
 
 /// Advances the state by one step: forces at (q, v), then v ← v + a·dt,
 /// q ← q + v·dt (semi-implicit Euler). While settling, velocities decay with
 /// time constant `SETTLE_TAU_S` so the pulse starts from static equilibrium.
-pub fn step<T: Real>(s: &Setup<T>, st: &mut CrashState<T>, tables: &Tables<T>) -> StepReport<T> {
+pub fn step<T: Lane>(
+    s: &Setup<T>,
+    st: &mut CrashState<T>,
+    tables: &Tables<T::Scalar>,
+) -> StepReport<T> {
     let trig = Trig::of(st);
     step_at(s, st, tables, &trig)
 }
@@ -1327,19 +1512,19 @@ pub fn step<T: Real>(s: &Setup<T>, st: &mut CrashState<T>, tables: &Tables<T>) -
 /// force breakdown, the elastic energy) is never read, and inlined, the
 /// work that only feeds it is dropped (while settling, all of it).
 #[inline(always)]
-pub fn step_at<T: Real>(
+pub fn step_at<T: Lane>(
     s: &Setup<T>,
     st: &mut CrashState<T>,
-    tables: &Tables<T>,
+    tables: &Tables<T::Scalar>,
     trig: &Trig<T>,
 ) -> StepReport<T> {
     let rep = accelerations_at(s, st, tables, trig);
     let dt = s.dt;
-    let decay = if st.time_s < T::zero() {
-        T::one() - dt / T::of(SETTLE_TAU_S)
-    } else {
-        T::one()
-    };
+    let decay = T::choose(
+        st.time_s.lt(T::zero()),
+        || T::one() - dt / T::of(SETTLE_TAU_S),
+        T::one,
+    );
     for i in 0..6 {
         st.occ_v[i] = (st.occ_v[i] + rep.occ_acc[i] * dt) * decay;
         st.occ_q[i] = st.occ_q[i] + st.occ_v[i] * dt;
@@ -1355,7 +1540,11 @@ pub fn step_at<T: Real>(
 /// Total mechanical energy, J: kinetic, the potential of the body load
 /// (gravity plus pulse, conservative while the pulse is constant) and the
 /// elastic energy of every spring. For the conservation test and traces.
-pub fn mechanical_energy<T: Real>(s: &Setup<T>, st: &CrashState<T>, tables: &Tables<T>) -> T {
+pub fn mechanical_energy<T: Lane>(
+    s: &Setup<T>,
+    st: &CrashState<T>,
+    tables: &Tables<T::Scalar>,
+) -> T {
     let half = T::of(0.5);
     let mut probe = *st;
     let rep = accelerations(s, &mut probe, tables);

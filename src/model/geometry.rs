@@ -17,7 +17,7 @@ use crate::params::{
     CrashParams, FACING_REARWARD, OBSTACLE_BULKHEAD, OBSTACLE_NONE, OBSTACLE_SEATBACK,
     OBSTACLE_TABLE, OCCUPANT_RIGID, TIEDOWNS_DOCKING, TIEDOWNS_STRAPS,
 };
-use crate::real::Real;
+use crate::real::{Lanes, Real};
 
 /// Occupant segments: pelvis+thighs, torso+arms, head+neck, shanks+feet.
 pub const PELVIS: usize = 0;
@@ -225,6 +225,99 @@ pub struct Setup<T> {
     pub tip_threshold_g: T,
     /// Pins for tests (1 free, 0 pinned) on the six occupant coordinates.
     pub occ_free: [T; 6],
+}
+
+/// Gathers `L` scenarios' values of one set-up component into lanes
+/// ([`Setup::gather`]): the batch step's input.
+pub trait Gather<S: Real, const L: usize> {
+    type Wide;
+    fn gather(items: [&Self; L]) -> Self::Wide;
+}
+
+impl<S: Real, const L: usize> Gather<S, L> for S {
+    type Wide = Lanes<S, L>;
+    fn gather(items: [&S; L]) -> Lanes<S, L> {
+        Lanes(items.map(|x| *x))
+    }
+}
+
+impl<S: Real, const L: usize, const N: usize> Gather<S, L> for [S; N] {
+    type Wide = [Lanes<S, L>; N];
+    fn gather(items: [&Self; L]) -> Self::Wide {
+        std::array::from_fn(|j| Lanes(items.map(|x| x[j])))
+    }
+}
+
+impl<S: Real, const L: usize, const N: usize> Gather<S, L> for [V2<S>; N] {
+    type Wide = [V2<Lanes<S, L>>; N];
+    fn gather(items: [&Self; L]) -> Self::Wide {
+        std::array::from_fn(|j| Gather::gather(items.map(|x| &x[j])))
+    }
+}
+
+/// Field-by-field gathering of a struct: `lanes` fields become lanes,
+/// `shared` fields (which the batch's scenarios have in common) are taken
+/// from the first.
+macro_rules! gather_fields {
+    ($ty:ident { $($f:ident),* $(,)? } $(shared { $($u:ident),* $(,)? })?) => {
+        impl<S: Real, const L: usize> Gather<S, L> for $ty<S> {
+            type Wide = $ty<Lanes<S, L>>;
+            fn gather(items: [&Self; L]) -> Self::Wide {
+                $ty {
+                    $( $f: Gather::gather(items.map(|x| &x.$f)), )*
+                    $($( $u: items[0].$u, )*)?
+                }
+            }
+        }
+    };
+}
+
+gather_fields!(V2 { x, z });
+gather_fields!(Surface {
+    origin,
+    tangent,
+    normal,
+    length
+});
+gather_fields!(ObstacleBox { x0, x1, z0, z1 });
+gather_fields!(Tether {
+    anchor,
+    point,
+    free_length,
+    stiffness,
+    on
+});
+gather_fields!(ContactLaw {
+    stiffness,
+    damping,
+    mu
+});
+gather_fields!(Pulse { peak_mps2, duration_s, rise_fraction } shared { shape });
+gather_fields!(Setup {
+    facing, pulse, gravity, dt, chair_free, chair_mass, chair_inertia, chair_cg0,
+    rear_wheel, castor, plate_edge, back_top, seat, back, plate, tyre, mu_rear,
+    castor_mu, tiedown_rear, tiedown_front, seg_mass, seg_inertia, occ_mass, hip0,
+    cg, neck, knee, ischial, thigh_tangent, thigh_normal, thigh_length, seat_edge,
+    torso_front, pelvis_back, lumbar, upper_back, chest, abdomen, heel, ball, toe,
+    sole_tangent, sole_normal, foot_length, feet_on, radius_head, radius_chest,
+    radius_knee, radius_toe, radius_buttock, seat_law, back_law, foot_law,
+    floor_law, obstacle_law, lap_belt, shoulder_belt, lumbar_k, lumbar_c,
+    lumbar_flex_stop, neck_k, neck_c, neck_flex_stop, knee_k, knee_c,
+    knee_ext_stop, obstacle_on, obstacle, tip_threshold_g, occ_free,
+} shared { settle_steps, sim_steps, rigid, obstacle_tabulated });
+
+impl<S: Real> Setup<S> {
+    /// What a batch's scenarios must share: the step branches on these for
+    /// the whole batch (the pulse shape, the rigid fold, the obstacle law's
+    /// form and the settling length, which sets the batch's clock).
+    pub fn batch_key(&self) -> (u32, bool, bool, u32) {
+        (
+            self.pulse.shape,
+            self.rigid,
+            self.obstacle_tabulated,
+            self.settle_steps,
+        )
+    }
 }
 
 #[inline(always)]

@@ -11,9 +11,9 @@ pub use outcome::{CRASH_OUTPUTS, CrashOutcome, OutputKind, OutputSpec, crash_out
 
 use crate::injury::{HeadInjury, INJURY_BIN_S};
 use crate::params::CrashParams;
-use crate::real::Real;
-use dynamics::{CrashState, FLOOR_PART_CODES, StepReport, Trig, step_at};
-use geometry::{HEAD, PELVIS, SHANK, Setup, TIP_LIFT_M, TORSO};
+use crate::real::{Lanes, Real};
+use dynamics::{CrashState, FLOOR_PART_CODES, StepReport, TrackedReport, Trig, step_at};
+use geometry::{Gather, HEAD, PELVIS, SHANK, Setup, TIP_LIFT_M, TORSO};
 use outcome::{STATUS_NONFINITE, STATUS_OK, STATUS_UNSTABLE};
 use pulse::G;
 use vec2::{V2, v2};
@@ -199,10 +199,11 @@ impl<T: Real> Tracker<T> {
         }
 
         // Secondary collision: the obstacle, or the floor in open space.
-        let (forces, speeds, codes): (&[T], &[T], &[u32]) = if s.obstacle_on > T::zero() {
+        let floor_codes = FLOOR_PART_CODES.map(|c| T::of(c as f64));
+        let (forces, speeds, codes): (&[T], &[T], &[T]) = if s.obstacle_on > T::zero() {
             (&rep.obstacle_n, &rep.obstacle_speed, &rep.obstacle_part)
         } else {
-            (&rep.floor_n, &rep.floor_speed, &FLOOR_PART_CODES)
+            (&rep.floor_n, &rep.floor_speed, &floor_codes)
         };
         let mut total = T::zero();
         let mut first = 0usize;
@@ -214,7 +215,7 @@ impl<T: Real> Tracker<T> {
         }
         if total > T::zero() && out.contact == T::zero() {
             out.contact = T::one();
-            out.contact_part = T::of(codes[first] as f64);
+            out.contact_part = codes[first];
             out.contact_time_s = st.time_s;
             out.impact_speed_mps = speeds[first].max(T::zero());
         }
@@ -375,4 +376,230 @@ pub fn run_setup<T: Real>(
     }
     status = status.max(state_status(&st));
     tracker.finish(status)
+}
+
+/// Scenarios per batch of the CPU engine's batch step ([`simulate_batch`]):
+/// eight f64 lanes fill an AVX-512 register (two AVX2 ones).
+pub const BATCH_LANES: usize = 8;
+
+/// Runs each scenario to completion, as [`simulate`] does, in batches of
+/// [`BATCH_LANES`] side by side; returned in `params` order.
+///
+/// Each outcome is [`simulate`]'s bit for bit: the batch step is the same
+/// code with each operation applied to every lane (see [`crate::real::Lane`]),
+/// and each lane keeps its own outcome tracker, its own step count and its
+/// own health check. Scenarios are batched with others of the same
+/// [`Setup::batch_key`] (in practice the whole call, unless the pulse shape,
+/// occupant model or settling time is varied), longest first; a short last
+/// batch repeats a lane and discards it.
+pub fn simulate_batch<S: Real>(
+    params: &[CrashParams<S>],
+    tables: &Tables<S>,
+) -> Vec<CrashOutcome<S>> {
+    S::simulate_batch(params, tables)
+}
+
+/// [`simulate_batch`]'s body, for [`Real::simulate_batch`] to instantiate.
+pub(crate) fn simulate_lanes<S: Real>(
+    params: &[CrashParams<S>],
+    tables: &Tables<S>,
+) -> Vec<CrashOutcome<S>> {
+    let setups: Vec<Setup<S>> = params
+        .iter()
+        .map(|p| {
+            let mut s = Setup::new(p);
+            s.obstacle_tabulated = tables.law_deflection_m.len() >= 2;
+            s
+        })
+        .collect();
+    let mut order: Vec<usize> = (0..setups.len()).collect();
+    order.sort_by_key(|&i| {
+        (
+            setups[i].batch_key(),
+            std::cmp::Reverse(setups[i].sim_steps),
+        )
+    });
+    let mut out = vec![CrashOutcome::default(); setups.len()];
+    let mut start = 0;
+    while start < order.len() {
+        let key = setups[order[start]].batch_key();
+        let mut end = start + 1;
+        while end < order.len()
+            && end - start < BATCH_LANES
+            && setups[order[end]].batch_key() == key
+        {
+            end += 1;
+        }
+        let lanes = &order[start..end];
+        let batch: [&Setup<S>; BATCH_LANES] =
+            std::array::from_fn(|l| &setups[lanes[l.min(lanes.len() - 1)]]);
+        let outcomes = run_lanes_dispatch(batch, lanes.len(), tables);
+        for (l, &i) in lanes.iter().enumerate() {
+            out[i] = outcomes[l];
+        }
+        start = end;
+    }
+    out
+}
+
+/// [`run_lanes`] compiled for the widest vector instructions the CPU has
+/// (chosen at run time: the engine's build targets baseline x86-64).
+fn run_lanes_dispatch<S: Real, const L: usize>(
+    setups: [&Setup<S>; L],
+    used: usize,
+    tables: &Tables<S>,
+) -> [CrashOutcome<S>; L] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512dq")
+            && std::arch::is_x86_feature_detected!("avx512vl")
+        {
+            // SAFETY: the features were just detected.
+            return unsafe { run_lanes_avx512(setups, used, tables) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: as above.
+            return unsafe { run_lanes_avx2(setups, used, tables) };
+        }
+    }
+    // No vector unit worth a third compiled copy of the step: one
+    // scenario at a time.
+    let mut out = [CrashOutcome::default(); L];
+    for l in 0..used {
+        out[l] = run_setup(setups[l], tables, 0, &mut |_, _, _| {});
+    }
+    out
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2")]
+unsafe fn run_lanes_avx512<S: Real, const L: usize>(
+    setups: [&Setup<S>; L],
+    used: usize,
+    tables: &Tables<S>,
+) -> [CrashOutcome<S>; L] {
+    run_lanes(setups, used, tables)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn run_lanes_avx2<S: Real, const L: usize>(
+    setups: [&Setup<S>; L],
+    used: usize,
+    tables: &Tables<S>,
+) -> [CrashOutcome<S>; L] {
+    run_lanes(setups, used, tables)
+}
+
+/// The batch's outcome trackers at the pulse onset (after settling), as
+/// `run_setup` starts its tracked loop; lanes that would not enter it are
+/// finished at once. Returns the batch's last step number, settling
+/// included.
+fn start_trackers<S: Real, const L: usize>(
+    setups: [&Setup<S>; L],
+    used: usize,
+    st: &CrashState<Lanes<S, L>>,
+    trig: &Trig<Lanes<S, L>>,
+    trackers: &mut [Option<Tracker<S>>; L],
+    status: &mut [u32; L],
+    out: &mut [CrashOutcome<S>; L],
+) -> u32 {
+    let mut steps = 0;
+    for l in 0..used {
+        let (s, sl, tl) = (setups[l], st.lane(l), trig.lane(l));
+        let tracker = Tracker::new(s, &sl, &tl);
+        status[l] = state_status(&sl);
+        // `run_setup`'s loop body never runs for this lane.
+        if status[l] != STATUS_OK || s.sim_steps == 0 {
+            out[l] = tracker.finish(status[l].max(state_status(&sl)));
+        } else {
+            trackers[l] = Some(tracker);
+            steps = steps.max(s.sim_steps);
+        }
+    }
+    setups[0].settle_steps + steps
+}
+
+/// [`run_setup`] for `L` scenarios of one [`Setup::batch_key`] side by
+/// side; lanes `used..` are padding and their outcomes meaningless.
+#[inline(always)]
+fn run_lanes<S: Real, const L: usize>(
+    setups: [&Setup<S>; L],
+    used: usize,
+    tables: &Tables<S>,
+) -> [CrashOutcome<S>; L] {
+    let wide: Setup<Lanes<S, L>> = Gather::gather(setups);
+    let mut st = CrashState::initial(&wide);
+    let mut trig = Trig::of(&st);
+    let mut out = [CrashOutcome::default(); L];
+    let mut trackers: [Option<Tracker<S>>; L] = std::array::from_fn(|_| None);
+    let mut status = [STATUS_OK; L];
+    let settle = wide.settle_steps;
+    // Settling and the tracked steps in one loop: one copy of the step in
+    // the compiled code (two took twice the compile time for a few per
+    // cent, the report work settling does not need).
+    let mut end = settle;
+    let mut i = 0;
+    while i < end {
+        let rep = TrackedReport::of(&step_at(&wide, &mut st, tables, &trig));
+        trig = Trig::of(&st);
+        i += 1;
+        if i <= settle {
+            if i == settle {
+                end = start_trackers(
+                    setups,
+                    used,
+                    &st,
+                    &trig,
+                    &mut trackers,
+                    &mut status,
+                    &mut out,
+                );
+            }
+            continue;
+        }
+        let k = i - settle - 1;
+        let mut live = false;
+        for l in 0..used {
+            let Some(tracker) = trackers[l].as_mut() else {
+                continue;
+            };
+            let (sl, tl) = (st.lane(l), trig.lane(l));
+            tracker.update(setups[l], &sl, &tl, &rep.lane(l));
+            if k % 64 == 63 {
+                status[l] = state_status(&sl);
+            }
+            // Where `run_setup` leaves its loop: the last step, or the
+            // next step's health check failing.
+            if k + 1 == setups[l].sim_steps || status[l] != STATUS_OK {
+                let tracker = trackers[l].take().expect("live lane");
+                out[l] = tracker.finish(status[l].max(state_status(&sl)));
+            } else {
+                live = true;
+            }
+        }
+        if !live {
+            break;
+        }
+    }
+    if settle == 0 {
+        start_trackers(
+            setups,
+            used,
+            &st,
+            &trig,
+            &mut trackers,
+            &mut status,
+            &mut out,
+        );
+        // (No step has run: a batch without settling is rare enough to
+        // take `run_setup` lane by lane.)
+        for l in 0..used {
+            if trackers[l].take().is_some() {
+                out[l] = run_setup(setups[l], tables, 0, &mut |_, _, _| {});
+            }
+        }
+    }
+    out
 }

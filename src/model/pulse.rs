@@ -74,6 +74,19 @@ impl<T: Real> Pulse<T> {
     }
 }
 
+impl<T: crate::real::Lane> Pulse<T> {
+    /// Lane `i`'s pulse.
+    #[inline(always)]
+    pub fn lane(&self, i: usize) -> Pulse<T::Scalar> {
+        Pulse {
+            shape: self.shape,
+            peak_mps2: self.peak_mps2.lane(i),
+            duration_s: self.duration_s.lane(i),
+            rise_fraction: self.rise_fraction.lane(i),
+        }
+    }
+}
+
 /// Linear interpolation of the tabulated pulse; zero outside the table.
 /// Binary search: the table is shared by all scenarios and small.
 fn table_decel_g<T: Real>(t_s: T, tables: &Tables<T>) -> T {

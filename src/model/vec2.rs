@@ -3,7 +3,7 @@
 //! from one source, so this small type is written here; it mirrors WGSL's
 //! `vec2<f32>` one to one.
 
-use crate::real::Real;
+use crate::real::Lane;
 use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
 /// (x forward, z up) in the model frame.
@@ -19,7 +19,7 @@ pub fn v2<T>(x: T, z: T) -> V2<T> {
     V2 { x, z }
 }
 
-impl<T: Real> V2<T> {
+impl<T: Lane> V2<T> {
     #[inline(always)]
     pub fn zero() -> Self {
         v2(T::zero(), T::zero())
@@ -55,44 +55,49 @@ impl<T: Real> V2<T> {
     pub fn scale(self, k: T) -> Self {
         v2(self.x * k, self.z * k)
     }
+    /// `a` where `m`, else `b`, lane by lane ([`Lane::select`]).
+    #[inline(always)]
+    pub fn select(m: T::Mask, a: Self, b: Self) -> Self {
+        v2(T::select(m, a.x, b.x), T::select(m, a.z, b.z))
+    }
 }
 
-impl<T: Real> Add for V2<T> {
+impl<T: Lane> Add for V2<T> {
     type Output = Self;
     #[inline(always)]
     fn add(self, o: Self) -> Self {
         v2(self.x + o.x, self.z + o.z)
     }
 }
-impl<T: Real> Sub for V2<T> {
+impl<T: Lane> Sub for V2<T> {
     type Output = Self;
     #[inline(always)]
     fn sub(self, o: Self) -> Self {
         v2(self.x - o.x, self.z - o.z)
     }
 }
-impl<T: Real> Neg for V2<T> {
+impl<T: Lane> Neg for V2<T> {
     type Output = Self;
     #[inline(always)]
     fn neg(self) -> Self {
         v2(-self.x, -self.z)
     }
 }
-impl<T: Real> Mul<T> for V2<T> {
+impl<T: Lane> Mul<T> for V2<T> {
     type Output = Self;
     #[inline(always)]
     fn mul(self, k: T) -> Self {
         self.scale(k)
     }
 }
-impl<T: Real> AddAssign for V2<T> {
+impl<T: Lane> AddAssign for V2<T> {
     #[inline(always)]
     fn add_assign(&mut self, o: Self) {
         self.x = self.x + o.x;
         self.z = self.z + o.z;
     }
 }
-impl<T: Real> SubAssign for V2<T> {
+impl<T: Lane> SubAssign for V2<T> {
     #[inline(always)]
     fn sub_assign(&mut self, o: Self) {
         self.x = self.x - o.x;
