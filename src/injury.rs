@@ -2,7 +2,7 @@
 //! the resultant head acceleration.
 //!
 //! Runs inside the per-step loop of every scenario and is ported to WGSL, so:
-//! generic over [`Real`], fixed-size arrays, no allocation, no recursion, no
+//! generic over [`Lane`], fixed-size arrays, no allocation, no recursion, no
 //! trait objects, and a `#[repr(C)]` state with no padding.
 //!
 //! The caller averages the resultant head acceleration (g) over bins of
@@ -19,7 +19,7 @@
 //! window alone, whereas differences of a running integral lose digits as V
 //! grows over a long run.
 
-use crate::real::Real;
+use crate::real::{Lane, LaneMask};
 
 /// Width of one acceleration bin, s.
 pub const INJURY_BIN_S: f64 = 0.0005;
@@ -58,7 +58,7 @@ pub struct HeadInjury<T> {
     bins: u32,
 }
 
-impl<T: Real> Default for HeadInjury<T> {
+impl<T: Lane> Default for HeadInjury<T> {
     fn default() -> Self {
         Self::new()
     }
@@ -68,11 +68,11 @@ impl<T: Real> Default for HeadInjury<T> {
 /// in the outputs (so the engine's non-finite check fires), not be skipped as
 /// `f32::max` would.
 #[inline(always)]
-fn max_nan<T: Real>(m: T, x: T) -> T {
-    if x > m || x.is_nan() { x } else { m }
+fn max_nan<T: Lane>(m: T, x: T) -> T {
+    T::select(x.gt(m) | x.is_nan(), x, m)
 }
 
-impl<T: Real> HeadInjury<T> {
+impl<T: Lane> HeadInjury<T> {
     pub fn new() -> Self {
         Self {
             ring: [T::zero(); INJURY_RING_LEN],
@@ -119,19 +119,21 @@ impl<T: Real> HeadInjury<T> {
         while j <= HIC36_BINS {
             let a = self.ring[i as usize];
             sum = sum + a;
-            if j <= CLIP_BINS && (a < low || a.is_nan()) {
-                low = a;
+            if j <= CLIP_BINS {
+                low = T::select(a.lt(low) | a.is_nan(), a, low);
             }
             let width = T::of(j as f64);
             let avg = sum / width;
             // NaN passes too, so a non-finite input propagates.
-            if avg > T::zero() || avg.is_nan() {
-                // avg^2.5 as avg²·√avg: one sqrt instead of a pow.
+            let counts = avg.gt(T::zero()) | avg.is_nan();
+            if counts.any() {
+                // avg^2.5 as avg²·√avg: one sqrt instead of a pow. Lanes
+                // where it does not count keep their maxima.
                 let hic = width * bin * avg * avg * avg.sqrt();
                 if j <= HIC15_BINS {
-                    h15 = max_nan(h15, hic);
+                    h15 = T::select(counts, max_nan(h15, hic), h15);
                 }
-                h36 = max_nan(h36, hic);
+                h36 = T::select(counts, max_nan(h36, hic), h36);
             }
             i = if i == 0 { n - 1 } else { i - 1 };
             j += 1;
@@ -180,6 +182,7 @@ unsafe impl bytemuck::Pod for HeadInjury<f64> {}
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::real::Real;
     use std::f64::consts::PI;
 
     fn run<T: Real>(bins: &[f64]) -> HeadInjury<T> {

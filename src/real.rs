@@ -122,6 +122,7 @@ pub trait Lane:
     /// scalar's adjacent `cos` and `sin`.
     fn cos_sin(self) -> (Self, Self);
     fn is_finite(self) -> Self::Mask;
+    fn is_nan(self) -> Self::Mask;
 
     fn lt(self, o: Self) -> Self::Mask;
     fn le(self, o: Self) -> Self::Mask;
@@ -225,6 +226,10 @@ impl<T: Real> Lane for T {
         Float::is_finite(self)
     }
     #[inline(always)]
+    fn is_nan(self) -> bool {
+        Float::is_nan(self)
+    }
+    #[inline(always)]
     fn lt(self, o: Self) -> bool {
         self < o
     }
@@ -262,7 +267,6 @@ impl<T: Real> Lane for T {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(transparent)]
 pub struct Lanes<S, const L: usize>(pub [S; L]);
-
 
 /// Lane-wise truth values of a [`Lanes`] comparison.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -441,6 +445,10 @@ impl<S: Real, const L: usize> Lane for Lanes<S, L> {
     #[inline(always)]
     fn is_finite(self) -> Mask<L> {
         self.test(self, |a, _| a.is_finite())
+    }
+    #[inline(always)]
+    fn is_nan(self) -> Mask<L> {
+        self.test(self, |a, _| a.is_nan())
     }
     #[inline(always)]
     fn lt(self, o: Self) -> Mask<L> {

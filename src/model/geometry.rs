@@ -309,13 +309,15 @@ gather_fields!(Setup {
 impl<S: Real> Setup<S> {
     /// What a batch's scenarios must share: the step branches on these for
     /// the whole batch (the pulse shape, the rigid fold, the obstacle law's
-    /// form and the settling length, which sets the batch's clock).
-    pub fn batch_key(&self) -> (u32, bool, bool, u32) {
+    /// form), and the settling length and step, which set the batch's clock
+    /// and its head-injury bins.
+    pub fn batch_key(&self) -> (u32, bool, bool, u32, u64) {
         (
             self.pulse.shape,
             self.rigid,
             self.obstacle_tabulated,
             self.settle_steps,
+            self.dt.f64().to_bits(),
         )
     }
 }

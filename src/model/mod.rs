@@ -11,8 +11,10 @@ pub use outcome::{CRASH_OUTPUTS, CrashOutcome, OutputKind, OutputSpec, crash_out
 
 use crate::injury::{HeadInjury, INJURY_BIN_S};
 use crate::params::CrashParams;
-use crate::real::{Lanes, Real};
-use dynamics::{CrashState, FLOOR_PART_CODES, StepReport, TrackedReport, Trig, step_at};
+use crate::real::{Lane, LaneMask, Lanes, Real};
+use dynamics::{
+    CrashState, FLOOR_PART_CODES, N_OBSTACLE_PARTS, StepReport, TrackedReport, Trig, step_at,
+};
 use geometry::{Gather, HEAD, PELVIS, SHANK, Setup, TIP_LIFT_M, TORSO};
 use outcome::{STATUS_NONFINITE, STATUS_OK, STATUS_UNSTABLE};
 use pulse::G;
@@ -99,7 +101,7 @@ struct Points<T> {
 
 /// `trig` is the state's [`Trig`]: `v.rot(c, s)` with its (cos, sin) is
 /// `v.rotated(angle)`.
-fn points<T: Real>(s: &Setup<T>, st: &CrashState<T>, trig: &Trig<T>) -> Points<T> {
+fn points<T: Lane>(s: &Setup<T>, st: &CrashState<T>, trig: &Trig<T>) -> Points<T> {
     let q = &st.occ_q;
     let [pelvis, torso, head_cs, _] = trig.occ;
     let (pc, ps) = trig.chair;
@@ -122,11 +124,11 @@ fn points<T: Real>(s: &Setup<T>, st: &CrashState<T>, trig: &Trig<T>) -> Points<T
 }
 
 /// Head CG acceleration in the inertial frame, m/s² (gravity excluded).
-fn head_acceleration<T: Real>(
+fn head_acceleration<T: Lane>(
     s: &Setup<T>,
     st: &CrashState<T>,
     trig: &Trig<T>,
-    rep: &StepReport<T>,
+    rep: &TrackedReport<T>,
 ) -> V2<T> {
     let v = &st.occ_v;
     let a = &rep.occ_acc;
@@ -153,9 +155,11 @@ struct Tracker<T> {
     steps_per_bin: u32,
 }
 
-impl<T: Real> Tracker<T> {
+impl<T: Lane> Tracker<T> {
     fn new(s: &Setup<T>, st: &CrashState<T>, trig: &Trig<T>) -> Self {
-        let steps_per_bin = ((T::of(INJURY_BIN_S) / s.dt).round().f64() as u32).max(1);
+        // Lane 0's: a batch's lanes share dt (`Setup::batch_key`).
+        let bin = <T::Scalar as Real>::of(INJURY_BIN_S) / s.dt.lane(0);
+        let steps_per_bin = (num_traits::Float::round(bin).f64() as u32).max(1);
         Tracker {
             origin: points(s, st, trig),
             torso0: st.occ_q[3],
@@ -172,7 +176,12 @@ impl<T: Real> Tracker<T> {
         }
     }
 
-    fn update(&mut self, s: &Setup<T>, st: &CrashState<T>, trig: &Trig<T>, rep: &StepReport<T>) {
+    /// One step's update. Written with masks, like the step, so a batch's
+    /// lanes update together; a lane whose run has ended goes on being
+    /// updated from its (discarded) state, its outcome already taken.
+    #[inline(always)]
+    fn update(&mut self, s: &Setup<T>, st: &CrashState<T>, trig: &Trig<T>, rep: &TrackedReport<T>) {
+        let (z, one) = (T::zero(), T::one());
         let p = points(s, st, trig);
         let o = &self.origin;
         let out = &mut self.out;
@@ -187,37 +196,50 @@ impl<T: Real> Tracker<T> {
             .torso_flexion_max_deg
             .max((st.occ_q[3] - self.torso0) * deg);
         let pitch = st.chair_q[2] - self.pitch0;
-        if pitch.abs() > self.pitch_extreme.abs() {
-            self.pitch_extreme = pitch;
-        }
+        self.pitch_extreme = T::select(
+            pitch.abs().gt(self.pitch_extreme.abs()),
+            pitch,
+            self.pitch_extreme,
+        );
         let lift = (p.rear_wheel_z - o.rear_wheel_z).max(p.castor_z - o.castor_z);
-        if lift > T::of(TIP_LIFT_M) {
-            out.tipped = T::one();
-        }
-        if rep.ischial_along_seat > s.seat.length {
-            out.ejected = T::one();
-        }
+        out.tipped = T::select(lift.gt(T::of(TIP_LIFT_M)), one, out.tipped);
+        out.ejected = T::select(rep.ischial_along_seat.gt(s.seat.length), one, out.ejected);
 
-        // Secondary collision: the obstacle, or the floor in open space.
-        let floor_codes = FLOOR_PART_CODES.map(|c| T::of(c as f64));
-        let (forces, speeds, codes): (&[T], &[T], &[T]) = if s.obstacle_on > T::zero() {
-            (&rep.obstacle_n, &rep.obstacle_speed, &rep.obstacle_part)
-        } else {
-            (&rep.floor_n, &rep.floor_speed, &floor_codes)
+        // Secondary collision: the obstacle, or the floor in open space
+        // (its five parts padded with zero forces, which neither add to
+        // the total nor win the first-contact search).
+        let on = s.obstacle_on.gt(z);
+        let pick = |i: usize, obstacle: &[T; N_OBSTACLE_PARTS], floor: &[T], pad: T| {
+            T::select(
+                on,
+                obstacle[i],
+                if i < floor.len() { floor[i] } else { pad },
+            )
         };
-        let mut total = T::zero();
-        let mut first = 0usize;
-        for i in 0..forces.len() {
-            total = total + forces[i];
-            if forces[i] > forces[first] {
-                first = i;
+        let floor_codes = FLOOR_PART_CODES.map(|c| T::of(c as f64));
+        let mut total = z;
+        let (mut first_force, mut first_code, mut first_speed) = (z, z, z);
+        for i in 0..N_OBSTACLE_PARTS {
+            let force = pick(i, &rep.obstacle_n, &rep.floor_n, z);
+            let code = pick(i, &rep.obstacle_part, &floor_codes, z);
+            let speed = pick(i, &rep.obstacle_speed, &rep.floor_speed, z);
+            total = total + force;
+            if i == 0 {
+                (first_force, first_code, first_speed) = (force, code, speed);
+            } else {
+                // The first part of largest force (strict `>`).
+                let larger = force.gt(first_force);
+                first_force = T::select(larger, force, first_force);
+                first_code = T::select(larger, code, first_code);
+                first_speed = T::select(larger, speed, first_speed);
             }
         }
-        if total > T::zero() && out.contact == T::zero() {
-            out.contact = T::one();
-            out.contact_part = codes[first];
-            out.contact_time_s = st.time_s;
-            out.impact_speed_mps = speeds[first].max(T::zero());
+        let new_contact = total.gt(z) & out.contact.lt(T::of(0.5));
+        if new_contact.any() {
+            out.contact = T::select(new_contact, one, out.contact);
+            out.contact_part = T::select(new_contact, first_code, out.contact_part);
+            out.contact_time_s = T::select(new_contact, st.time_s, out.contact_time_s);
+            out.impact_speed_mps = T::select(new_contact, first_speed.max(z), out.impact_speed_mps);
         }
         out.contact_force_peak_n = out.contact_force_peak_n.max(total);
 
@@ -232,14 +254,36 @@ impl<T: Real> Tracker<T> {
         }
     }
 
-    fn finish(mut self, status: u32) -> CrashOutcome<T> {
-        let deg = T::of(180.0 / std::f64::consts::PI);
-        self.out.wheelchair_pitch_max_deg = self.pitch_extreme * deg;
-        self.out.hic15 = self.injury.hic15();
-        self.out.hic36 = self.injury.hic36();
-        self.out.head_peak_g = self.injury.clip3ms_g();
-        self.out.status = T::of(status as f64);
-        self.out
+    /// Lane `l`'s outcome, the run having ended with `status`.
+    fn outcome(&self, l: usize, status: u32) -> CrashOutcome<T::Scalar> {
+        let deg = <T::Scalar as Real>::of(180.0 / std::f64::consts::PI);
+        let o = &self.out;
+        let lane = |v: T| v.lane(l);
+        CrashOutcome {
+            head_excursion_m: lane(o.head_excursion_m),
+            knee_excursion_m: lane(o.knee_excursion_m),
+            pelvis_excursion_m: lane(o.pelvis_excursion_m),
+            pelvis_slide_m: lane(o.pelvis_slide_m),
+            torso_flexion_max_deg: lane(o.torso_flexion_max_deg),
+            wheelchair_travel_m: lane(o.wheelchair_travel_m),
+            wheelchair_pitch_max_deg: lane(self.pitch_extreme) * deg,
+            tipped: lane(o.tipped),
+            ejected: lane(o.ejected),
+            contact: lane(o.contact),
+            contact_part: lane(o.contact_part),
+            contact_time_s: lane(o.contact_time_s),
+            impact_speed_mps: lane(o.impact_speed_mps),
+            contact_force_peak_n: lane(o.contact_force_peak_n),
+            head_peak_g: lane(self.injury.clip3ms_g()),
+            hic15: lane(self.injury.hic15()),
+            hic36: lane(self.injury.hic36()),
+            tip_threshold_g: lane(o.tip_threshold_g),
+            status: <T::Scalar as Real>::of(status as f64),
+        }
+    }
+
+    fn finish(self, status: u32) -> CrashOutcome<T::Scalar> {
+        self.outcome(0, status)
     }
 }
 
@@ -308,7 +352,10 @@ pub fn simulate_traced<T: Real>(
             dz(p.head, o.head),
             dx(p.knee, o.knee),
             dz(p.knee, o.knee),
-            head_acceleration(s, st, &trig, rep).norm().f64() / G,
+            head_acceleration(s, st, &trig, &TrackedReport::of(rep))
+                .norm()
+                .f64()
+                / G,
             rep.seat_normal_n.f64(),
             rep.seat_friction_n.f64().abs(),
             rep.back_normal_n.f64(),
@@ -366,7 +413,7 @@ pub fn run_setup<T: Real>(
         }
         let rep = step_at(s, &mut st, tables, &trig);
         trig = Trig::of(&st);
-        tracker.update(s, &st, &trig, &rep);
+        tracker.update(s, &st, &trig, &TrackedReport::of(&rep));
         if every > 0 && (i as usize).is_multiple_of(every) {
             observe(s, &st, &rep);
         }
@@ -492,35 +539,6 @@ unsafe fn run_lanes_avx2<S: Real, const L: usize>(
     run_lanes(setups, used, tables)
 }
 
-/// The batch's outcome trackers at the pulse onset (after settling), as
-/// `run_setup` starts its tracked loop; lanes that would not enter it are
-/// finished at once. Returns the batch's last step number, settling
-/// included.
-fn start_trackers<S: Real, const L: usize>(
-    setups: [&Setup<S>; L],
-    used: usize,
-    st: &CrashState<Lanes<S, L>>,
-    trig: &Trig<Lanes<S, L>>,
-    trackers: &mut [Option<Tracker<S>>; L],
-    status: &mut [u32; L],
-    out: &mut [CrashOutcome<S>; L],
-) -> u32 {
-    let mut steps = 0;
-    for l in 0..used {
-        let (s, sl, tl) = (setups[l], st.lane(l), trig.lane(l));
-        let tracker = Tracker::new(s, &sl, &tl);
-        status[l] = state_status(&sl);
-        // `run_setup`'s loop body never runs for this lane.
-        if status[l] != STATUS_OK || s.sim_steps == 0 {
-            out[l] = tracker.finish(status[l].max(state_status(&sl)));
-        } else {
-            trackers[l] = Some(tracker);
-            steps = steps.max(s.sim_steps);
-        }
-    }
-    setups[0].settle_steps + steps
-}
-
 /// [`run_setup`] for `L` scenarios of one [`Setup::batch_key`] side by
 /// side; lanes `used..` are padding and their outcomes meaningless.
 #[inline(always)]
@@ -533,9 +551,18 @@ fn run_lanes<S: Real, const L: usize>(
     let mut st = CrashState::initial(&wide);
     let mut trig = Trig::of(&st);
     let mut out = [CrashOutcome::default(); L];
-    let mut trackers: [Option<Tracker<S>>; L] = std::array::from_fn(|_| None);
-    let mut status = [STATUS_OK; L];
     let settle = wide.settle_steps;
+    if settle == 0 {
+        // No step runs before the trackers start: rare enough (settling is
+        // what makes the pulse start from rest) to run lane by lane.
+        for l in 0..used {
+            out[l] = run_setup(setups[l], tables, 0, &mut |_, _, _| {});
+        }
+        return out;
+    }
+    let mut tracker: Option<Tracker<Lanes<S, L>>> = None;
+    let mut live = [false; L];
+    let mut status = [STATUS_OK; L];
     // Settling and the tracked steps in one loop: one copy of the step in
     // the compiled code (two took twice the compile time for a few per
     // cent, the report work settling does not need).
@@ -545,59 +572,48 @@ fn run_lanes<S: Real, const L: usize>(
         let rep = TrackedReport::of(&step_at(&wide, &mut st, tables, &trig));
         trig = Trig::of(&st);
         i += 1;
-        if i <= settle {
-            if i == settle {
-                end = start_trackers(
-                    setups,
-                    used,
-                    &st,
-                    &trig,
-                    &mut trackers,
-                    &mut status,
-                    &mut out,
-                );
-            }
+        if i < settle {
             continue;
         }
-        let k = i - settle - 1;
-        let mut live = false;
-        for l in 0..used {
-            let Some(tracker) = trackers[l].as_mut() else {
-                continue;
-            };
-            let (sl, tl) = (st.lane(l), trig.lane(l));
-            tracker.update(setups[l], &sl, &tl, &rep.lane(l));
-            if k % 64 == 63 {
+        let Some(tracker) = tracker.as_mut() else {
+            // The pulse onset: `run_setup`'s tracker and health check.
+            let started = Tracker::new(&wide, &st, &trig);
+            let mut steps = 0;
+            for l in 0..used {
+                let sl = st.lane(l);
                 status[l] = state_status(&sl);
+                if status[l] != STATUS_OK || setups[l].sim_steps == 0 {
+                    // `run_setup`'s loop body never runs for this lane.
+                    out[l] = started.outcome(l, status[l].max(state_status(&sl)));
+                } else {
+                    live[l] = true;
+                    steps = steps.max(setups[l].sim_steps);
+                }
+            }
+            end = settle + steps;
+            tracker = Some(started);
+            continue;
+        };
+        let k = i - settle - 1;
+        tracker.update(&wide, &st, &trig, &rep);
+        for l in 0..used {
+            if !live[l] {
+                continue;
+            }
+            let check = k % 64 == 63;
+            if check {
+                status[l] = state_status(&st.lane(l));
             }
             // Where `run_setup` leaves its loop: the last step, or the
             // next step's health check failing.
             if k + 1 == setups[l].sim_steps || status[l] != STATUS_OK {
-                let tracker = trackers[l].take().expect("live lane");
-                out[l] = tracker.finish(status[l].max(state_status(&sl)));
-            } else {
-                live = true;
-            }
-        }
-        if !live {
-            break;
-        }
-    }
-    if settle == 0 {
-        start_trackers(
-            setups,
-            used,
-            &st,
-            &trig,
-            &mut trackers,
-            &mut status,
-            &mut out,
-        );
-        // (No step has run: a batch without settling is rare enough to
-        // take `run_setup` lane by lane.)
-        for l in 0..used {
-            if trackers[l].take().is_some() {
-                out[l] = run_setup(setups[l], tables, 0, &mut |_, _, _| {});
+                let now = if check {
+                    status[l]
+                } else {
+                    status[l].max(state_status(&st.lane(l)))
+                };
+                out[l] = tracker.outcome(l, now);
+                live[l] = false;
             }
         }
     }
