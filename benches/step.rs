@@ -5,7 +5,7 @@
 use chairsim::engine::{Precision, run_in_memory, scenario_steps};
 use chairsim::model::dynamics::{CrashState, step};
 use chairsim::model::geometry::Setup;
-use chairsim::model::{Tables, simulate};
+use chairsim::model::{BATCH_LANES, Tables, simulate, simulate_batch};
 use chairsim::params::CrashParams;
 use chairsim::real::Real;
 use chairsim::study::Study;
@@ -50,6 +50,23 @@ fn bench_scenario<T: Real>(c: &mut Criterion, name: &str) {
     group.finish();
 }
 
+/// The batch step: `BATCH_LANES` nominal scenarios side by side, against
+/// `scenario/nominal_*` (the same scenario one at a time); throughput in
+/// scenario-steps.
+fn bench_lanes<T: Real>(c: &mut Criterion, name: &str) {
+    let p = CrashParams::defaults();
+    let steps = scenario_steps(&p) * BATCH_LANES as u64;
+    let params = vec![p.cast::<T>(); BATCH_LANES];
+    let tables = Tables::default();
+    let mut group = c.benchmark_group("scenario_lanes");
+    group.throughput(Throughput::Elements(steps));
+    group.sample_size(20);
+    group.bench_function(name, |b| {
+        b.iter(|| black_box(simulate_batch(&params, &tables)))
+    });
+    group.finish();
+}
+
 fn bench_batch(c: &mut Criterion) {
     let study =
         Study::from_file(Path::new("studies/rail-reference.toml")).expect("reference study");
@@ -76,6 +93,8 @@ fn benches(c: &mut Criterion) {
     bench_step::<f32>(c, "f32");
     bench_scenario::<f64>(c, "nominal_f64");
     bench_scenario::<f32>(c, "nominal_f32");
+    bench_lanes::<f64>(c, "nominal_f64");
+    bench_lanes::<f32>(c, "nominal_f32");
     bench_batch(c);
 }
 

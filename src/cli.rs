@@ -958,6 +958,10 @@ fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
     if let Some(g) = &gpu_engine {
         runs.push(("gpu", None, g));
     }
+    // The baseline the batch step is measured against, in the same run:
+    // the CPU engine without lanes, one scenario at a time.
+    let one_at_a_time = engine::Engine::cpu_one_at_a_time();
+    runs.push(("one at a time", Some(1), &one_at_a_time));
     for (label, threads, eng) in runs {
         // Warm-up: page in code and data, spin up the pool.
         engine::run_in_memory_on(&study, n.min(64), precision, threads, eng)?;
@@ -1032,6 +1036,8 @@ fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
         configs.push(c);
     }
     let speedup = median(&configs[1].scenarios_per_s) / median(&configs[0].scenarios_per_s);
+    let baseline = configs.last().expect("the baseline run");
+    let lanes_speedup = median(&configs[0].scenarios_per_s) / median(&baseline.scenarios_per_s);
     // Counted operations per step over the first bench scenarios (the same
     // point set), and the f32 peak they are compared with.
     let flops = chairsim::flops::study_step_flops(&study, n, FLOP_SCENARIOS)?;
@@ -1092,6 +1098,7 @@ fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
             "machine": { "cores": cores, "cpu": cpu },
             "runs": runs,
             "speedup_all_vs_single": speedup,
+            "speedup_lanes_vs_one_at_a_time": lanes_speedup,
             "flops": {
                 "note": "counted scalar operations of the model's source (chairsim::flops::Counted), not hardware counters",
                 "scenarios_counted": flops.scenarios,
@@ -1169,6 +1176,11 @@ fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
             )?;
         }
         writeln!(out, "all threads / single thread: {speedup:.2}×")?;
+        writeln!(
+            out,
+            "single thread / one at a time (batch step, {} lanes, against one scenario at a time, 1 thread each): {lanes_speedup:.2}×",
+            chairsim::model::BATCH_LANES
+        )?;
         let f = &flops.step;
         writeln!(
             out,

@@ -129,6 +129,10 @@ pub struct Engine {
     /// The ride model's kernel, for ride studies on the GPU.
     pub ride_gpu: Option<RideKernel>,
     pub note: Option<String>,
+    /// CPU crash scenarios one at a time (`model::simulate`) instead of in
+    /// lanes (`model::simulate_batch`): the baseline `chairsim bench`
+    /// measures the batch step against. Same outcomes, bit for bit.
+    pub one_at_a_time: bool,
 }
 
 /// The device kernels a batch may use; all `None`: the CPU engine.
@@ -136,6 +140,8 @@ pub struct Engine {
 pub(crate) struct Kernels<'a> {
     pub crash: Option<&'a CrashKernel>,
     pub ride: Option<&'a RideKernel>,
+    /// [`Engine::one_at_a_time`].
+    pub one_at_a_time: bool,
 }
 
 impl Kernels<'_> {
@@ -155,6 +161,16 @@ impl Engine {
             gpu: None,
             ride_gpu: None,
             note: None,
+            one_at_a_time: false,
+        }
+    }
+
+    /// The CPU engine running crash scenarios one at a time, without the
+    /// batch step ([`Engine::one_at_a_time`]).
+    pub fn cpu_one_at_a_time() -> Self {
+        Engine {
+            one_at_a_time: true,
+            ..Engine::cpu()
         }
     }
 
@@ -163,6 +179,15 @@ impl Engine {
         Kernels {
             crash: self.gpu.as_ref(),
             ride: self.ride_gpu.as_ref(),
+            one_at_a_time: self.one_at_a_time,
+        }
+    }
+
+    /// What an f64 run uses: no device kernels, the CPU engine's mode.
+    pub(crate) fn cpu_kernels(&self) -> Kernels<'_> {
+        Kernels {
+            one_at_a_time: self.one_at_a_time,
+            ..Kernels::default()
         }
     }
 
@@ -438,6 +463,22 @@ pub(crate) fn simulate_points<T: Real>(
         ab: vec![0.0; 2 * k],
     };
     let rows = match (study.model, gpu.crash, gpu.ride) {
+        (Model::Crash, None, _) if gpu.one_at_a_time => pool.install(|| {
+            (0..count)
+                .into_par_iter()
+                .map_init(scratch, |s, j| {
+                    point(j, s);
+                    let (params, clamped) = study.scenario_at(&s.u);
+                    let outcome = model::simulate::<T>(&params.cast(), &tables.crash);
+                    Row {
+                        inputs: varied_inputs(study, fields_of(&params)),
+                        clamped,
+                        steps: scenario_steps(&params),
+                        outputs: outcome.values().to_vec(),
+                    }
+                })
+                .collect()
+        }),
         // Tasks of a few batches each: the batch step runs
         // `model::BATCH_LANES` scenarios side by side.
         (Model::Crash, None, _) => pool.install(|| {
@@ -878,7 +919,7 @@ pub fn run_in_memory_on(
             range,
             layout.chunk,
             &pool,
-            Kernels::default(),
+            engine.cpu_kernels(),
             &mut fold,
             &|_| {},
             &mut sink,
@@ -1062,7 +1103,7 @@ fn run_into(
                 rest,
                 layout.chunk,
                 &pool,
-                Kernels::default(),
+                engine.cpu_kernels(),
                 &mut fold,
                 progress,
                 &mut sink,

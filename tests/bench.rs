@@ -77,7 +77,9 @@ fn gpu_bench_json_has_pass_and_compile_times() {
     let Some(out) = gpu_bench(&args) else { return };
     let v: Value = serde_json::from_slice(&out.stdout).expect("bench JSON");
     let runs = v["runs"].as_array().unwrap();
-    assert_eq!(runs.len(), 3, "{v:#}");
+    assert_eq!(runs.len(), 4, "{v:#}");
+    assert_eq!(runs[3]["config"], "one at a time");
+    assert_eq!(runs[3]["backend"], "cpu");
     for cpu in &runs[..2] {
         assert_eq!(cpu["backend"], "cpu");
         for field in ["shader_compile_s", "gpu_pass_s", "gpu_pass_share"] {
@@ -191,7 +193,7 @@ fn auto_bench_says_why_the_gpu_was_not_timed() {
         String::from_utf8_lossy(&out.stderr)
     );
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(v["runs"].as_array().unwrap().len(), 2);
+    assert_eq!(v["runs"].as_array().unwrap().len(), 3);
     let skipped = v["gpu_skipped"].as_str().unwrap();
     assert!(skipped.contains("--precision f32"), "{skipped}");
 }

@@ -729,8 +729,11 @@ fn bench_reports_json() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("bench JSON");
     assert_eq!(v["study"], "rail-reference");
     let runs = v["runs"].as_array().unwrap();
-    assert_eq!(runs.len(), 2);
+    // Single thread, all threads, and the one-at-a-time baseline.
+    assert_eq!(runs.len(), 3);
     assert_eq!(runs[0]["threads"], 1);
+    assert_eq!(runs[2]["config"], "one at a time");
+    assert!(v["speedup_lanes_vs_one_at_a_time"].is_number());
     assert!(runs[1]["scenarios_per_s"]["median"].as_f64().unwrap() > 0.0);
     assert!(v["machine"]["cores"].as_u64().unwrap() >= 1);
     assert!(v["speedup_all_vs_single"].is_number());

@@ -986,8 +986,7 @@ fn under_auto_a_lost_device_hands_the_run_to_the_cpu() {
     let gpu = Gpu::new().unwrap();
     let engine = Engine {
         gpu: Some(CrashKernel::new(&gpu).unwrap()),
-        ride_gpu: None,
-        note: None,
+        ..Engine::cpu()
     };
     gpu.device.destroy();
     let dir = tempfile::tempdir().unwrap();

@@ -1057,7 +1057,7 @@ pub fn run_ranking(
     let created = !out.exists();
     std::fs::create_dir_all(out).map_err(|e| Error::io("cannot create directory", out, e))?;
     let run_on = |engine: &Engine| match opts.precision {
-        Precision::F64 => run_into::<f64>(study, opts, Kernels::default(), engine, progress),
+        Precision::F64 => run_into::<f64>(study, opts, engine.cpu_kernels(), engine, progress),
         Precision::F32 => run_into::<f32>(study, opts, engine.kernels(), engine, progress),
     };
     let result = Engine::for_study(study, opts.backend, opts.precision).and_then(|engine| {
