@@ -540,8 +540,12 @@ fn a_resume_of_another_run_is_refused_and_the_checkpoint_kept() {
 #[test]
 fn resume_after_sigkill_gives_the_uninterrupted_files() {
     let root = tempfile::tempdir().unwrap();
-    // Four chunks of 4096 at ~30 ms of model time each: a few seconds.
-    std::fs::write(root.path().join("k.toml"), tiny_text(16_384, 8, 0.6)).unwrap();
+    // Four chunks of 4096 at ~310 ms of model time each: several seconds
+    // at 10^7 steps/s, so the first checkpoint (about a second in) comes
+    // well before the end (at 30 ms each the batched engine finished first).
+    let text = tiny_text(16_384, 8, 0.6).replace("sim_duration_ms = 20", "sim_duration_ms = 300");
+    assert!(text.contains("sim_duration_ms = 300"));
+    std::fs::write(root.path().join("k.toml"), text).unwrap();
     let args = [
         "run",
         "k.toml",
