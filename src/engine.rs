@@ -463,24 +463,9 @@ pub(crate) fn simulate_points<T: Real>(
         ab: vec![0.0; 2 * k],
     };
     let rows = match (study.model, gpu.crash, gpu.ride) {
-        (Model::Crash, None, _) if gpu.one_at_a_time => pool.install(|| {
-            (0..count)
-                .into_par_iter()
-                .map_init(scratch, |s, j| {
-                    point(j, s);
-                    let (params, clamped) = study.scenario_at(&s.u);
-                    let outcome = model::simulate::<T>(&params.cast(), &tables.crash);
-                    Row {
-                        inputs: varied_inputs(study, fields_of(&params)),
-                        clamped,
-                        steps: scenario_steps(&params),
-                        outputs: outcome.values().to_vec(),
-                    }
-                })
-                .collect()
-        }),
         // Tasks of a few batches each: the batch step runs
-        // `model::BATCH_LANES` scenarios side by side.
+        // `model::BATCH_LANES` scenarios side by side (or, for the bench's
+        // baseline, the same tasks one scenario at a time).
         (Model::Crash, None, _) => pool.install(|| {
             let per_task = 4 * model::BATCH_LANES;
             (0..count.div_ceil(per_task))
@@ -494,7 +479,13 @@ pub(crate) fn simulate_points<T: Real>(
                         })
                         .collect();
                     let cast: Vec<CrashParams<T>> = sampled.iter().map(|(p, _)| p.cast()).collect();
-                    let outcomes = model::simulate_batch::<T>(&cast, &tables.crash);
+                    let outcomes: Vec<_> = if gpu.one_at_a_time {
+                        cast.iter()
+                            .map(|p| model::simulate::<T>(p, &tables.crash))
+                            .collect()
+                    } else {
+                        model::simulate_batch::<T>(&cast, &tables.crash)
+                    };
                     sampled
                         .into_iter()
                         .zip(outcomes)

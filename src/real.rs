@@ -99,11 +99,7 @@ pub trait Lane:
     type Scalar: Real;
     /// The result of a comparison, one truth value per lane.
     type Mask: LaneMask;
-    /// Scenarios side by side.
-    const LANES: usize;
-
     fn of(v: f64) -> Self;
-    fn splat(v: Self::Scalar) -> Self;
     fn zero() -> Self;
     fn one() -> Self;
     fn infinity() -> Self;
@@ -162,15 +158,9 @@ impl LaneMask for bool {
 impl<T: Real> Lane for T {
     type Scalar = T;
     type Mask = bool;
-    const LANES: usize = 1;
-
     #[inline(always)]
     fn of(v: f64) -> Self {
         <T as Real>::of(v)
-    }
-    #[inline(always)]
-    fn splat(v: T) -> Self {
-        v
     }
     #[inline(always)]
     fn zero() -> Self {
@@ -380,15 +370,9 @@ impl<S: Real, const L: usize> Lanes<S, L> {
 impl<S: Real, const L: usize> Lane for Lanes<S, L> {
     type Scalar = S;
     type Mask = Mask<L>;
-    const LANES: usize = L;
-
     #[inline(always)]
     fn of(v: f64) -> Self {
         Lanes([<S as Real>::of(v); L])
-    }
-    #[inline(always)]
-    fn splat(v: S) -> Self {
-        Lanes([v; L])
     }
     #[inline(always)]
     fn zero() -> Self {

@@ -201,22 +201,11 @@ impl<T: Lane> Trig<T> {
     }
 }
 
-impl<T: Lane> Trig<T> {
-    /// Lane `i`'s (cos, sin).
-    #[inline(always)]
-    pub fn lane(&self, i: usize) -> Trig<T::Scalar> {
-        Trig {
-            occ: std::array::from_fn(|j| (self.occ[j].0.lane(i), self.occ[j].1.lane(i))),
-            chair: (self.chair.0.lane(i), self.chair.1.lane(i)),
-        }
-    }
-}
-
 /// The fields of a [`StepReport`] the outcome tracker reads: the pulse,
 /// the occupant's accelerations, the ischial contact's position and the
-/// obstacle and floor contacts. The batch step copies them out of its
-/// report by name, so the rest of the report is never stored (a read of
-/// the whole report by a runtime lane index kept all of it in memory).
+/// obstacle and floor contacts. Copied out of the step's report by name,
+/// so that in the batch step the rest of the report (a few kB of lanes) is
+/// dropped instead of stored every step.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct TrackedReport<T> {
     pub pulse_mps2: T,
@@ -241,22 +230,6 @@ impl<T: Lane> TrackedReport<T> {
             obstacle_part: r.obstacle_part,
             floor_n: r.floor_n,
             floor_speed: r.floor_speed,
-        }
-    }
-
-    /// Lane `i` as a scalar [`StepReport`] (the untracked fields zero).
-    #[inline(always)]
-    pub fn lane(&self, i: usize) -> StepReport<T::Scalar> {
-        StepReport {
-            pulse_mps2: self.pulse_mps2.lane(i),
-            occ_acc: std::array::from_fn(|j| self.occ_acc[j].lane(i)),
-            ischial_along_seat: self.ischial_along_seat.lane(i),
-            obstacle_n: std::array::from_fn(|j| self.obstacle_n[j].lane(i)),
-            obstacle_speed: std::array::from_fn(|j| self.obstacle_speed[j].lane(i)),
-            obstacle_part: std::array::from_fn(|j| self.obstacle_part[j].lane(i)),
-            floor_n: std::array::from_fn(|j| self.floor_n[j].lane(i)),
-            floor_speed: std::array::from_fn(|j| self.floor_speed[j].lane(i)),
-            ..Default::default()
         }
     }
 }
@@ -344,6 +317,7 @@ impl<T: Lane> ChairFrame<T> {
 }
 
 /// Generalized force accumulators.
+#[derive(Clone, Copy)]
 struct Forces<T> {
     occ: [T; 6],
     chair: [T; 3],
@@ -361,11 +335,7 @@ impl<T: Lane> Forces<T> {
     /// [`Forces::on_occ`] in the lanes where `m` (a scalar: when `m`).
     #[inline(always)]
     fn on_occ_where(&mut self, m: T::Mask, pt: &OccPoint<T>, f: V2<T>) {
-        let mut with = Forces {
-            occ: self.occ,
-            chair: self.chair,
-            elastic: self.elastic,
-        };
+        let mut with = *self;
         with.on_occ(pt, f);
         for i in 0..6 {
             self.occ[i] = T::select(m, with.occ[i], self.occ[i]);
@@ -374,11 +344,7 @@ impl<T: Lane> Forces<T> {
     /// [`Forces::on_chair`] in the lanes where `m`.
     #[inline(always)]
     fn on_chair_where(&mut self, m: T::Mask, w: V2<T>, f: V2<T>) {
-        let mut with = Forces {
-            occ: self.occ,
-            chair: self.chair,
-            elastic: self.elastic,
-        };
+        let mut with = *self;
         with.on_chair(w, f);
         for i in 0..3 {
             self.chair[i] = T::select(m, with.chair[i], self.chair[i]);
