@@ -22,20 +22,20 @@ macro_rules! shader_file {
 /// Rust module named in its header: vec2.rs, params.rs, outcome.rs,
 /// injury.rs, pulse.rs, geometry.rs, dynamics.rs, model/mod.rs.
 pub const CRASH_FILES: &[ShaderFile] = &[
-    shader_file!("vec2.wgsl"),
-    shader_file!("params.wgsl"),
-    shader_file!("outcome.wgsl"),
-    shader_file!("injury.wgsl"),
-    shader_file!("pulse.wgsl"),
-    shader_file!("geometry.wgsl"),
-    shader_file!("dynamics.wgsl"),
-    shader_file!("crash.wgsl"),
+    shader_file!("common/vec2.wgsl"),
+    shader_file!("crash/params.wgsl"),
+    shader_file!("crash/outcome.wgsl"),
+    shader_file!("crash/injury.wgsl"),
+    shader_file!("crash/pulse.wgsl"),
+    shader_file!("crash/geometry.wgsl"),
+    shader_file!("crash/dynamics.wgsl"),
+    shader_file!("crash/mod.wgsl"),
 ];
 
 /// Philox4x32-10 (twin of rng.rs) and its test kernel (`philox_blocks`).
 pub const PHILOX_FILES: &[ShaderFile] = &[
-    shader_file!("philox.wgsl"),
-    shader_file!("philox_blocks.wgsl"),
+    shader_file!("common/philox.wgsl"),
+    shader_file!("common/philox_blocks.wgsl"),
 ];
 
 /// The ride model kernel (`simulate`), each file the twin of the Rust
@@ -44,14 +44,14 @@ pub const PHILOX_FILES: &[ShaderFile] = &[
 /// normal-tail functions the outcome reduction calls, ride/mod.rs; vec2.wgsl
 /// for the IEEE classification helpers.
 pub const RIDE_FILES: &[ShaderFile] = &[
-    shader_file!("vec2.wgsl"),
-    shader_file!("ride_setup.wgsl"),
-    shader_file!("ride_profile.wgsl"),
-    shader_file!("ride_filter.wgsl"),
-    shader_file!("ride_dynamics.wgsl"),
-    shader_file!("ride_outcome.wgsl"),
-    shader_file!("ride_comfort.wgsl"),
-    shader_file!("ride.wgsl"),
+    shader_file!("common/vec2.wgsl"),
+    shader_file!("ride/setup.wgsl"),
+    shader_file!("ride/profile.wgsl"),
+    shader_file!("ride/filter.wgsl"),
+    shader_file!("ride/dynamics.wgsl"),
+    shader_file!("ride/outcome.wgsl"),
+    shader_file!("ride/iso2631.wgsl"),
+    shader_file!("ride/mod.wgsl"),
 ];
 
 /// The files concatenated, each introduced by a comment naming it (so a
