@@ -51,6 +51,8 @@ pub const RIDE_FILES: &[ShaderFile] = &[
     shader_file!("ride/dynamics.wgsl"),
     shader_file!("ride/outcome.wgsl"),
     shader_file!("ride/iso2631.wgsl"),
+    shader_file!("ride/annoyance.wgsl"),
+    shader_file!("common/dist.wgsl"),
     shader_file!("ride/mod.wgsl"),
 ];
 
