@@ -23,8 +23,8 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 use chairsim::gpu::{
-    CrashKernel, Globals, Gpu, PhiloxJob, PhiloxKernel, PhiloxResult, Progress, TRACKER_WORDS,
-    shaders,
+    CrashGlobals, CrashKernel, CrashProgress, Dispatch, Gpu, PhiloxJob, PhiloxKernel, PhiloxResult,
+    Run, TRACKER_WORDS, shaders,
 };
 use chairsim::injury::HeadInjury;
 use chairsim::model::dynamics::{self, CrashState};
@@ -196,24 +196,39 @@ fn crash_state_and_globals_mirror_the_rust_layout() {
     );
     check_struct(&module, "CrashState", &state, size_of::<CrashState<f32>>());
     let globals = vec![
-        ("n_scenarios", offset_of!(Globals, n_scenarios)),
-        ("n_pulse", offset_of!(Globals, n_pulse)),
-        ("n_law", offset_of!(Globals, n_law)),
-        ("step_begin", offset_of!(Globals, step_begin)),
-        ("step_end", offset_of!(Globals, step_end)),
-        ("pad0", offset_of!(Globals, pad0)),
-        ("pad1", offset_of!(Globals, pad1)),
-        ("pad2", offset_of!(Globals, pad2)),
+        ("dispatch", offset_of!(CrashGlobals, dispatch)),
+        ("n_pulse", offset_of!(CrashGlobals, n_pulse)),
+        ("n_law", offset_of!(CrashGlobals, n_law)),
+        ("pad0", offset_of!(CrashGlobals, pad0)),
+        ("pad1", offset_of!(CrashGlobals, pad1)),
     ];
-    check_struct(&module, "Globals", &globals, size_of::<Globals>());
+    check_struct(&module, "CrashGlobals", &globals, size_of::<CrashGlobals>());
     let progress = vec![
-        ("state", offset_of!(Progress, state)),
-        ("injury", offset_of!(Progress, injury)),
-        ("tracker", offset_of!(Progress, tracker)),
-        ("step", offset_of!(Progress, step)),
-        ("status", offset_of!(Progress, status)),
+        ("state", offset_of!(CrashProgress, state)),
+        ("injury", offset_of!(CrashProgress, injury)),
+        ("tracker", offset_of!(CrashProgress, tracker)),
+        ("run", offset_of!(CrashProgress, run)),
     ];
-    check_struct(&module, "Progress", &progress, size_of::<Progress>());
+    check_struct(
+        &module,
+        "CrashProgress",
+        &progress,
+        size_of::<CrashProgress>(),
+    );
+    // The kernel protocol's structs (shaders/common/kernel.wgsl), shared by
+    // every model's kernel.
+    let dispatch = vec![
+        ("n_scenarios", offset_of!(Dispatch, n_scenarios)),
+        ("step_begin", offset_of!(Dispatch, step_begin)),
+        ("step_end", offset_of!(Dispatch, step_end)),
+        ("canary", offset_of!(Dispatch, canary)),
+    ];
+    check_struct(&module, "Dispatch", &dispatch, size_of::<Dispatch>());
+    let run = vec![
+        ("step", offset_of!(Run, step)),
+        ("status", offset_of!(Run, status)),
+    ];
+    check_struct(&module, "Run", &run, size_of::<Run>());
     // The tracker is opaque to the host: only its size must agree.
     let (_, tracker) = wgsl_struct(&module, "Tracker");
     assert_eq!(tracker as usize, 4 * TRACKER_WORDS);

@@ -24,8 +24,8 @@ use std::sync::OnceLock;
 
 use chairsim::comfort::{Annoyance, ComfortClass};
 use chairsim::gpu::{
-    Gpu, GpuLimits, GpuPolyline, GpuRideSetup, GpuWheel, RIDE_TRACKER_WORDS, RideGlobals,
-    RideKernel, RideProgress, shaders,
+    Dispatch, Gpu, GpuLimits, GpuPolyline, GpuRideSetup, GpuWheel, RIDE_TRACKER_WORDS, RideGlobals,
+    RideKernel, RideProgress, Run, shaders,
 };
 use chairsim::model::OutputKind;
 use chairsim::params::Kind;
@@ -257,10 +257,15 @@ fn the_state_outcome_limits_and_kernel_structs_mirror_the_rust_layout() {
     check_struct(&module, "Limits", &limits_rows, size_of::<GpuLimits>());
     assert_eq!(debug_field_names(&format!("{lim:?}")), names(&limits_rows));
 
-    let globals = fields!(RideGlobals;
-        n_scenarios, step_begin, step_end, n_left, n_right, canary, pad1, pad2);
+    let globals = fields!(RideGlobals; dispatch, n_left, n_right, pad0, pad1);
     check_struct(&module, "RideGlobals", &globals, size_of::<RideGlobals>());
-    let progress = fields!(RideProgress; state, tracker, step, status, finished, pad0);
+    // The kernel protocol's (shaders/common/kernel.wgsl), as in the crash
+    // kernel.
+    let dispatch = fields!(Dispatch; n_scenarios, step_begin, step_end, canary);
+    check_struct(&module, "Dispatch", &dispatch, size_of::<Dispatch>());
+    let run = fields!(Run; step, status);
+    check_struct(&module, "Run", &run, size_of::<Run>());
+    let progress = fields!(RideProgress; state, tracker, run);
     check_struct(
         &module,
         "RideProgress",

@@ -1,5 +1,6 @@
-// Philox blocks and f32 uniforms at given counters: the GPU side of the
-// cross-backend stream tests (tests/gpu.rs), built on philox.wgsl.
+// Twin of src/gpu/philox.rs (`PhiloxKernel::blocks`): Philox blocks and f32
+// uniforms at given counters, the GPU side of the cross-backend stream
+// tests (tests/gpu.rs), built on philox.wgsl.
 
 struct PhiloxJob {
     counter: vec4<u32>,

@@ -3,7 +3,7 @@
 //
 // Differences of form, not of arithmetic: WGSL has no references into
 // structs, so the per-invocation set-up `s`, state `st` and force
-// accumulators `forces` are private-address-space globals (crash.wgsl) that
+// accumulators `forces` are private-address-space globals (mod.wgsl) that
 // these functions read and write, where the Rust twin passes `s`, `st`,
 // `slip` and `f`; a contact's stick–slip element is named by its slot in
 // `st.slip`. Elastic energy (for traces only) is not accumulated, and the

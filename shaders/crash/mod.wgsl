@@ -1,52 +1,44 @@
 // Twin of src/model/mod.rs: the outcome tracker and the scenario loop
-// (settle, then integrate from the pulse onset), and the kernel entry
-// points. One invocation per scenario.
+// (settle, then integrate from the pulse onset), and the crash model's side
+// of the kernel protocol (shaders/common/kernel.wgsl): its host-shared
+// globals and progress (src/gpu/crash.rs), its hooks, and the `probe` entry
+// point. One invocation per scenario.
 
-// Host-shared: mirrors `chairsim::gpu::Globals` (checked by tests/gpu.rs).
-struct Globals {
-    // Scenarios in this dispatch.
-    n_scenarios: u32,
+// Host-shared: mirrors `chairsim::gpu::CrashGlobals` (checked by
+// tests/gpu.rs).
+struct CrashGlobals {
+    dispatch: Dispatch,
     // Rows of the tabulated pulse and of the obstacle law (0 when unused).
     n_pulse: u32,
     n_law: u32,
-    // This dispatch advances every scenario from step `step_begin` to
-    // `step_end` of its run (settling included; clipped to its length).
-    step_begin: u32,
-    step_end: u32,
     pad0: u32,
     pad1: u32,
-    pad2: u32,
 }
 
 // A scenario's run between dispatches: the state, the head-injury and
-// outcome trackers, the steps taken and the health status. Host-shared
-// (mirrors `chairsim::gpu::Progress`, checked by tests/gpu.rs).
-struct Progress {
+// outcome trackers, and where the run stands. Host-shared (mirrors
+// `chairsim::gpu::CrashProgress`, checked by tests/gpu.rs).
+struct CrashProgress {
     state: CrashState,
     injury: HeadInjury,
     tracker: Tracker,
-    step: u32,
-    status: u32,
+    run: Run,
 }
 
-@group(0) @binding(0) var<uniform> globals: Globals;
-@group(0) @binding(1) var<storage, read> params: array<CrashParams>;
-@group(0) @binding(2) var<storage, read> tables: array<f32>;
-@group(0) @binding(3) var<storage, read_write> outcomes: array<CrashOutcome>;
-@group(0) @binding(4) var<storage, read_write> progress: array<Progress>;
-// Scenarios that found their run not where this dispatch expects it: a
-// driver cut a loop short (lavapipe caps loop iterations per invocation).
-@group(0) @binding(5) var<storage, read_write> faults: atomic<u32>;
+// The names the kernel protocol reads.
+alias Globals = CrashGlobals;
+alias Progress = CrashProgress;
+alias Outcome = CrashOutcome;
 
-// Per-invocation model state (the Rust twin's `s`, `st`, `f` and tracker),
-// and the run's position: `k` steps taken, health `status`.
+@group(0) @binding(5) var<storage, read> params: array<CrashParams>;
+
+// Per-invocation model state (the Rust twin's `s`, `st`, `f` and tracker);
+// the run's position `k` and `status` are the protocol's.
 var<private> s: Setup;
 var<private> st: CrashState;
 var<private> forces: Forces;
 var<private> tracker: Tracker;
 var<private> injury: HeadInjury;
-var<private> k: u32;
-var<private> status: u32;
 
 // World positions of the tracked points.
 struct Points {
@@ -278,91 +270,67 @@ fn run_setup(end: u32) -> bool {
     return k == total;
 }
 
-fn load(i: u32) {
-    st = progress[i].state;
-    injury = progress[i].injury;
-    tracker = progress[i].tracker;
-    k = progress[i].step;
-    status = progress[i].status;
-}
-
-fn store(i: u32) {
-    progress[i] = Progress(st, injury, tracker, k, status);
-}
+// The kernel protocol's hooks.
 
 // The scenario's set-up, derived afresh in every dispatch.
-fn begin(i: u32) {
+fn begin_scenario(i: u32) {
     s = setup(params[i]);
     s.obstacle_tabulated = globals.n_law >= 2u;
 }
 
-// simulate: one scenario per invocation; each dispatch advances it by the
-// steps [step_begin, step_end), and the last writes its outcome.
-@compute @workgroup_size(64)
-fn simulate(@builtin(global_invocation_id) gid: vec3<u32>) {
-    let i = gid.x;
-    if i >= globals.n_scenarios {
-        return;
+fn run_length() -> u32 {
+    return s.settle_steps + s.sim_steps;
+}
+
+fn start_run() {
+    st = initial_state();
+    if s.settle_steps == 0u {
+        begin_sim(trig_of());
     }
-    begin(i);
-    let total = s.settle_steps + s.sim_steps;
-    if globals.step_begin == 0u {
-        st = initial_state();
-        k = 0u;
-        status = STATUS_OK;
-        if s.settle_steps == 0u {
-            begin_sim(trig_of());
-        }
-    } else {
-        load(i);
-        if k >= total {
-            return;
-        }
-        if k != globals.step_begin {
-            atomicAdd(&faults, 1u);
-            return;
-        }
-    }
-    let end = min(globals.step_end, total);
-    let done = run_setup(end);
-    if !done && k != end {
-        atomicAdd(&faults, 1u);
-    }
-    if done {
-        status = max(status, state_status());
-        outcomes[i] = tracker_finish(status);
-    }
-    store(i);
+}
+
+fn load_run(i: u32) {
+    st = progress[i].state;
+    injury = progress[i].injury;
+    tracker = progress[i].tracker;
+}
+
+fn store_run(i: u32) {
+    progress[i].state = st;
+    progress[i].injury = injury;
+    progress[i].tracker = tracker;
+}
+
+fn advance_run(end: u32) -> bool {
+    return run_setup(end);
+}
+
+// The final health check, and the outcome.
+fn finish_run() -> Outcome {
+    status = max(status, state_status());
+    return tracker_finish(status);
 }
 
 // probe: the raw state after `step_end` steps from the initial state
 // (settling included, no outcome tracking), for the CPU-versus-GPU step
-// tests; resumable like `simulate`.
-@compute @workgroup_size(64)
+// tests; resumable like `simulate`, and never ended.
+@compute @workgroup_size(WORKGROUP_SIZE)
 fn probe(@builtin(global_invocation_id) gid: vec3<u32>) {
     let i = gid.x;
-    if i >= globals.n_scenarios {
+    if i >= globals.dispatch.n_scenarios {
         return;
     }
-    begin(i);
-    if globals.step_begin == 0u {
-        st = initial_state();
-        k = 0u;
-        status = STATUS_OK;
-    } else {
-        load(i);
-        if k != globals.step_begin {
-            atomicAdd(&faults, 1u);
-            return;
-        }
+    if !enter(i) {
+        return;
     }
-    let end = globals.step_end;
+    let end = globals.dispatch.step_end;
     while k < end {
         step();
         k += 1u;
     }
-    if k != end {
-        atomicAdd(&faults, 1u);
+    if !loops_intact() || k != end {
+        fault(i);
+        return;
     }
-    store(i);
+    leave(i);
 }

@@ -1,9 +1,9 @@
 // Twin of src/model/pulse.rs: the crash pulse a_T(t), m/s², t from the onset.
 //
 // The study's tables live in one storage buffer `tables` (bound by
-// crash.wgsl): pulse times, pulse decelerations (`globals.n_pulse` each),
-// then obstacle-law deflections and forces (`globals.n_law` each). Empty
-// tables are a single unused element.
+// common/kernel.wgsl): pulse times, pulse decelerations (`globals.n_pulse`
+// each), then obstacle-law deflections and forces (`globals.n_law` each).
+// Empty tables are a single unused element.
 
 // Standard gravity, m/s².
 const G: f32 = 9.80665;

@@ -1,22 +1,17 @@
 // Twin of src/ride/mod.rs: the tracker, the health check, the scenario loop
-// (run_setup) and the outcome reduction (finish), and the kernel entry
-// point. One invocation per scenario.
+// (run_setup) and the outcome reduction (finish), and the ride model's side
+// of the kernel protocol (shaders/common/kernel.wgsl): its host-shared
+// globals, limits and progress (src/gpu/ride.rs) and its hooks. One
+// invocation per scenario.
 
 // Host-shared: mirrors `chairsim::gpu::RideGlobals` (tests/ride_gpu.rs).
 struct RideGlobals {
-    // Scenarios in this dispatch.
-    n_scenarios: u32,
-    // This dispatch advances every scenario from step `step_begin` to
-    // `step_end` of its run (clipped to its length).
-    step_begin: u32,
-    step_end: u32,
+    dispatch: Dispatch,
     // Points of the study's left and right road tables (0 when unused).
     n_left: u32,
     n_right: u32,
-    // Iterations of the canary loop (CANARY_LOOPS, 2).
-    canary: u32,
+    pad0: u32,
     pad1: u32,
-    pad2: u32,
 }
 
 // The stability limits of the scenario's chair, radians (Limits, computed
@@ -39,37 +34,28 @@ struct Tracker {
     lift_off: u32,
 }
 
-// A scenario's run between dispatches: the state, the tracker, the steps
-// taken (Rust's `done`), the health status and whether the run has ended.
-// Host-shared (mirrors `chairsim::gpu::RideProgress`).
+// A scenario's run between dispatches: the state, the tracker, and where
+// the run stands. Host-shared (mirrors `chairsim::gpu::RideProgress`).
 struct RideProgress {
     state: RideState,
     tracker: Tracker,
-    step: u32,
-    status: u32,
-    finished: u32,
-    pad0: u32,
+    run: Run,
 }
 
-@group(0) @binding(0) var<uniform> globals: RideGlobals;
-@group(0) @binding(1) var<storage, read> setups: array<RideSetup>;
-@group(0) @binding(2) var<storage, read> limits: array<Limits>;
-// The study's road tables: left x, left z, right x, right z.
-@group(0) @binding(3) var<storage, read> tables: array<f32>;
-@group(0) @binding(4) var<storage, read_write> outcomes: array<RideOutcome>;
-@group(0) @binding(5) var<storage, read_write> progress: array<RideProgress>;
-// Scenarios that found their run not where this dispatch expects it: a
-// driver cut a loop short (lavapipe caps loop iterations per invocation).
-@group(0) @binding(6) var<storage, read_write> faults: atomic<u32>;
+// The names the kernel protocol reads.
+alias Globals = RideGlobals;
+alias Progress = RideProgress;
+alias Outcome = RideOutcome;
+
+@group(0) @binding(5) var<storage, read> setups: array<RideSetup>;
+@group(0) @binding(6) var<storage, read> limits: array<Limits>;
 
 // Per-invocation model state: the scenario's index (its set-up is
-// setups[si], read in place), the Rust twin's `st` and tracker, and the
-// run's position: `k` steps taken, health `status`, `finished`.
+// setups[si], read in place), the Rust twin's `st` and tracker, and whether
+// the run has ended; its position `k` and `status` are the protocol's.
 var<private> si: u32;
 var<private> st: RideState;
 var<private> tracker: Tracker;
-var<private> k: u32;
-var<private> status: u32;
 var<private> finished: bool;
 
 const PI = 3.141592653589793;
@@ -128,7 +114,6 @@ fn state_status() -> u32 {
 fn begin_run() {
     st = initial_state();
     tracker = tracker_new();
-    k = 0u;
     let invalid = setups[si].invalid;
     if invalid != STATUS_OK {
         status = invalid;
@@ -214,78 +199,39 @@ fn finish(steps_done: u32, status: u32) -> RideOutcome {
     );
 }
 
-// RideProgress::finished: 0 running, 1 ended (outcome written), FAULTED.
-const FAULTED: u32 = 2u;
+// The kernel protocol's hooks.
 
-fn load(i: u32) {
+fn begin_scenario(i: u32) {
+    si = i;
+}
+
+fn run_length() -> u32 {
+    return setups[si].steps;
+}
+
+fn start_run() {
+    begin_run();
+}
+
+// A resumed run has not ended (the protocol leaves ended ones alone).
+fn load_run(i: u32) {
     st = progress[i].state;
     tracker = progress[i].tracker;
-    k = progress[i].step;
-    status = progress[i].status;
-    finished = progress[i].finished != 0u;
+    finished = false;
 }
 
-fn store(i: u32) {
-    progress[i] = RideProgress(st, tracker, k, status, u32(finished), 0u);
+fn store_run(i: u32) {
+    progress[i].state = st;
+    progress[i].tracker = tracker;
 }
 
-// simulate: one scenario per invocation; each dispatch advances it by the
-// steps [step_begin, step_end), and the one in which its run ends writes
-// its outcome.
-@compute @workgroup_size(64)
-fn simulate(@builtin(global_invocation_id) gid: vec3<u32>) {
-    let i = gid.x;
-    if i >= globals.n_scenarios {
-        return;
-    }
-    si = i;
-    if globals.step_begin == 0u {
-        begin_run();
-    } else {
-        if progress[i].finished != 0u {
-            return;
-        }
-        load(i);
-        if k != globals.step_begin {
-            fault(i);
-            return;
-        }
-    }
-    var out: RideOutcome;
-    var end = k;
+fn advance_run(end: u32) -> bool {
     if !finished {
-        end = min(globals.step_end, setups[si].steps);
         run_setup(end);
     }
-    if finished {
-        out = finish(k, status);
-    }
-    if !loops_intact() || (!finished && k != end) {
-        fault(i);
-        return;
-    }
-    if finished {
-        outcomes[i] = out;
-    }
-    store(i);
+    return finished;
 }
 
-// The canary: a loop of `globals.canary` iterations, run last. Lavapipe
-// ends every loop of an invocation once 65 535 iterations have run in
-// total, so a dispatch that met the limit anywhere (in the middle of a
-// step, where no step count would show it) runs fewer.
-fn loops_intact() -> bool {
-    var n = 0u;
-    for (var j = 0u; j < globals.canary; j++) {
-        n += 1u;
-    }
-    return n == globals.canary;
-}
-
-// A scenario whose run is not where the dispatch expects it, or whose
-// loops were cut short: counted once, and left unfinished (its outcome
-// keeps the host's status −1).
-fn fault(i: u32) {
-    atomicAdd(&faults, 1u);
-    progress[i].finished = FAULTED;
+fn finish_run() -> Outcome {
+    return finish(k, status);
 }

@@ -1,50 +1,59 @@
-//! The compiled kernels and their dispatch: upload, integrate, read back.
+//! The one host driver of every model's kernel, [`Kernel<M>`]: it compiles
+//! the WGSL, uploads a batch, integrates it in slices of steps (all in one
+//! submission), counts the scenarios that faulted and slices again where the
+//! model allows, reads the outcomes back and times the passes. What differs
+//! between models is the [`KernelModel`] they implement; the device side of
+//! the protocol is `shaders/common/kernel.wgsl`.
 
+use std::fmt;
+use std::marker::PhantomData;
 use std::mem::size_of;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use super::context::{Gpu, GpuError};
-use super::{MAX_BINDING_BYTES, WORKGROUP_SIZE, shaders};
-use crate::injury::HeadInjury;
-use crate::model::dynamics::CrashState;
-use crate::model::geometry::Setup;
-use crate::model::{CrashOutcome, Tables};
-use crate::params::CrashParams;
+use super::shaders::{self, ShaderFile};
+use super::{MAX_BINDING_BYTES, WORKGROUP_SIZE};
 
-/// Per-dispatch constants (WGSL `Globals`, the uniform at binding 0).
+/// Where a dispatch takes the scenarios (WGSL `Dispatch`): the first member
+/// of every model's globals, the uniform at binding 0.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct Globals {
+pub struct Dispatch {
     /// Scenarios in this dispatch.
     pub n_scenarios: u32,
-    /// Rows of the tabulated pulse (0 when unused).
-    pub n_pulse: u32,
-    /// Rows of the tabulated obstacle law (0 when unused).
-    pub n_law: u32,
     /// The dispatch advances each scenario from step `step_begin` to
-    /// `step_end` of its run (settling included).
+    /// `step_end` of its run (clipped to its length).
     pub step_begin: u32,
     pub step_end: u32,
-    pub pad0: u32,
-    pub pad1: u32,
-    pub pad2: u32,
+    /// Iterations of the canary loop each invocation runs last
+    /// ([`CANARY_LOOPS`]): fewer mean a driver cut its loops short.
+    pub canary: u32,
 }
 
-/// Words of the WGSL `Tracker` (outcome bookkeeping; opaque to the host).
-pub const TRACKER_WORDS: usize = 38;
-
-/// A scenario's run between dispatches (WGSL `Progress`): the state, the
-/// head-injury and outcome trackers, the steps taken and the health status.
+/// Where a scenario's run stands between dispatches (WGSL `Run`): the last
+/// member of every model's progress.
 #[repr(C)]
-#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct Progress {
-    pub state: CrashState<f32>,
-    pub injury: HeadInjury<f32>,
-    pub tracker: [u32; TRACKER_WORDS],
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct Run {
+    /// Steps taken; [`RUN_ENDED`] once the run has ended and its outcome is
+    /// written, [`RUN_FAULTED`] once it faulted.
     pub step: u32,
+    /// The health status (the model's `STATUS_*` code).
     pub status: u32,
 }
+
+/// [`Run::step`] of a run that has ended (its outcome written).
+pub const RUN_ENDED: u32 = u32::MAX;
+
+/// [`Run::step`] of a run that faulted (counted once, left unfinished).
+pub const RUN_FAULTED: u32 = u32::MAX - 1;
+
+/// [`Dispatch::canary`]: two, so that a driver that checks its loop limit
+/// at the top of a loop and one that checks it at the bottom both come
+/// short.
+pub const CANARY_LOOPS: u32 = 2;
 
 /// Scenarios per dispatch at most, whatever the limits allow: keeps the
 /// staging memory modest.
@@ -52,35 +61,126 @@ pub const MAX_BATCH: usize = 1 << 18;
 
 /// Loop iterations one invocation may run per dispatch. Mesa's llvmpipe
 /// (lavapipe) ends every loop of an invocation once 65 535 iterations have
-/// run in total, so a scenario (thousands of steps, each with a few hundred
-/// loop iterations in the mass matrix, the Cholesky solve and the HIC
-/// windows) is advanced a slice of steps per dispatch, with its whole run
-/// state saved in between. Results do not depend on the slicing.
+/// run in total, so a scenario (thousands of steps, each with tens to
+/// hundreds of loop iterations) is advanced a slice of steps per dispatch,
+/// with its whole run state saved in between. Results do not depend on the
+/// slicing.
 pub const LOOP_BUDGET: u64 = 60_000;
 
-/// Integration steps per dispatch for these tables: the loop budget over a
-/// generous count of one step's loop iterations (the obstacle law's linear
-/// search runs for each of 8 contacts, the pulse's binary search once).
-pub fn steps_per_dispatch(tables: &Tables<f32>) -> u32 {
-    let law = tables.law_deflection_m.len() as u64;
-    let pulse_bits = 64 - (tables.pulse_time_s.len() as u64).leading_zeros() as u64;
-    let per_step = 320 + 8 * law + 2 * pulse_bits;
-    (LOOP_BUDGET / per_step).clamp(1, 1000) as u32
+/// The first binding of a model's per-scenario inputs; before it, every
+/// kernel binds its globals (0), the study tables (1), the outcomes (2),
+/// the progress (3) and the fault count (4).
+const INPUT_BINDING: u32 = 5;
+
+/// What differs between models, for [`Kernel`]: the WGSL, the host-shared
+/// `#[repr(C)]` types, the tables as words, the per-scenario set-up and lane
+/// order of a batch, and the steps per dispatch. The protocol (the run
+/// state's [`Run`], the dispatch's [`Dispatch`], faults, the canary) is the
+/// driver's and `shaders/common/kernel.wgsl`'s.
+pub trait KernelModel: 'static {
+    /// The kernel's name in labels ("crash", "ride").
+    const NAME: &'static str;
+    /// The kernel's Rust type, for messages ("CrashKernel").
+    const KERNEL: &'static str;
+    /// The error stage of `simulate` batches.
+    const STAGE: &'static str;
+    /// One scenario, in messages ("scenario", "ride scenario").
+    const SCENARIO: &'static str;
+    /// The WGSL module: `shaders/common/kernel.wgsl` and the model's files.
+    const FILES: &'static [ShaderFile];
+    /// Entry points besides `simulate`, compiled with it.
+    const EXTRA_ENTRY_POINTS: &'static [&'static str];
+    /// Bytes per scenario of each input binding, from binding 5 on.
+    const INPUT_BYTES: &'static [usize];
+    /// Whether the default slicing is first for a driver that unrolls the
+    /// loops of fixed trip count, and again for one that runs them as
+    /// written if a dispatch faults ([`KernelModel::steps_per_dispatch`]'s
+    /// `unrolled`); otherwise it is only ever the latter.
+    const ADAPTIVE_SLICING: bool;
+
+    /// One scenario's parameters.
+    type Params;
+    /// The study's tables.
+    type Tables;
+    /// One scenario's outcome (WGSL `Outcome`).
+    type Outcome: bytemuck::Pod + Default;
+    /// One scenario's run between dispatches (WGSL `Progress`; [`Run`]
+    /// last).
+    type Progress: bytemuck::Pod;
+    /// Per-dispatch constants (WGSL `Globals`; [`Dispatch`] first).
+    type Globals: bytemuck::Pod;
+    /// A batch prepared on the host: its set-ups in lane order, and what
+    /// the slicing needs.
+    type Batch;
+
+    /// The host's share of a batch, exactly as the CPU engine does it.
+    fn prepare(params: &[Self::Params], tables: &Self::Tables) -> Self::Batch;
+    /// The bytes of each input binding, in lane order ([`Self::INPUT_BYTES`]
+    /// per scenario).
+    fn inputs<'a>(params: &'a [Self::Params], batch: &'a Self::Batch) -> Vec<&'a [u8]>;
+    /// The scenario each lane runs, where lanes are not in input order.
+    fn order(batch: &Self::Batch) -> Option<&[usize]>;
+    /// The steps of the batch's longest run.
+    fn run_steps(batch: &Self::Batch) -> u32;
+    /// Integration steps per dispatch: within [`LOOP_BUDGET`] on a driver
+    /// that unrolls the loops of fixed trip count (`unrolled`) or on any.
+    fn steps_per_dispatch(batch: &Self::Batch, tables: &Self::Tables, unrolled: bool) -> u32;
+    /// The tables as the kernel reads them (binding 1; at least one word).
+    fn table_words(tables: &Self::Tables) -> Vec<f32>;
+    /// The globals of one dispatch.
+    fn globals(dispatch: Dispatch, tables: &Self::Tables) -> Self::Globals;
+    /// The outcome the host writes first (status −1).
+    fn unfinished() -> Self::Outcome;
+    /// Whether the kernel wrote this outcome (status not −1).
+    fn finished(outcome: &Self::Outcome) -> bool;
 }
 
-/// The crash model kernel: `simulate` (parameters → outcomes) and `probe`
-/// (parameters → state after N steps).
-#[derive(Clone, Debug)]
-pub struct CrashKernel {
+/// A model's compiled kernel on one device (`CrashKernel`, `RideKernel`):
+/// `simulate` (parameters → outcomes), in batches of [`Self::batch_size`].
+pub struct Kernel<M: KernelModel> {
     gpu: Gpu,
     layout: wgpu::BindGroupLayout,
-    simulate: wgpu::ComputePipeline,
-    probe: wgpu::ComputePipeline,
+    /// `simulate`, then the model's other entry points.
+    pipelines: Vec<(&'static str, wgpu::ComputePipeline)>,
     batch: usize,
     steps_per_dispatch: Option<u32>,
-    /// Wall time of [`CrashKernel::new`], s.
+    /// Set once a dispatch sliced for unrolled loops faulted: this driver
+    /// runs them as written, and later batches slice for that at once
+    /// (shared by clones).
+    rolled: Arc<AtomicBool>,
+    /// Wall time of [`Kernel::new`], s.
     compile_s: f64,
     timing: PassTiming,
+    model: PhantomData<fn() -> M>,
+}
+
+impl<M: KernelModel> Clone for Kernel<M> {
+    fn clone(&self) -> Self {
+        Kernel {
+            gpu: self.gpu.clone(),
+            layout: self.layout.clone(),
+            pipelines: self.pipelines.clone(),
+            batch: self.batch,
+            steps_per_dispatch: self.steps_per_dispatch,
+            rolled: self.rolled.clone(),
+            compile_s: self.compile_s,
+            timing: self.timing.clone(),
+            model: PhantomData,
+        }
+    }
+}
+
+impl<M: KernelModel> fmt::Debug for Kernel<M> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct(M::KERNEL)
+            .field("adapter", &self.gpu.info.name)
+            .field("batch", &self.batch)
+            .field("steps_per_dispatch", &self.steps_per_dispatch)
+            .field("rolled", &self.rolled.load(Ordering::Relaxed))
+            .field("compile_s", &self.compile_s)
+            .field("timing", &self.timing)
+            .finish()
+    }
 }
 
 /// Whether batches write timestamps around their compute pass.
@@ -103,6 +203,440 @@ struct PassClock {
     total_s: f64,
     /// Why the total is not to be trusted (timestamps out of order).
     fault: Option<String>,
+}
+
+/// One pass of a batch through an entry point.
+pub(super) struct Pass {
+    /// The entry point.
+    pub entry: &'static str,
+    /// The error stage.
+    pub stage: &'static str,
+    /// Steps of the longest run.
+    pub steps: u32,
+    /// What comes back.
+    pub readback: Readback,
+}
+
+/// The buffer a pass reads back.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(super) enum Readback {
+    Outcomes,
+    Progress,
+}
+
+impl<M: KernelModel> Kernel<M> {
+    /// Compiles the kernel for `gpu`.
+    pub fn new(gpu: &Gpu) -> Result<Self, GpuError> {
+        let t0 = Instant::now();
+        let source = shaders::module_source(M::FILES);
+        let (layout, pipelines) = gpu.scoped("shader compilation", || {
+            let module = gpu
+                .device
+                .create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some(M::NAME),
+                    source: wgpu::ShaderSource::Wgsl(source.into()),
+                });
+            use wgpu::BufferBindingType::{Storage, Uniform};
+            let mut entries = vec![
+                layout_entry(0, Uniform),
+                layout_entry(1, Storage { read_only: true }),
+                layout_entry(2, Storage { read_only: false }),
+                layout_entry(3, Storage { read_only: false }),
+                layout_entry(4, Storage { read_only: false }),
+            ];
+            entries.extend(
+                (0..M::INPUT_BYTES.len() as u32)
+                    .map(|k| layout_entry(INPUT_BINDING + k, Storage { read_only: true })),
+            );
+            let layout = gpu
+                .device
+                .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                    label: Some(M::NAME),
+                    entries: &entries,
+                });
+            let pl = gpu
+                .device
+                .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                    label: Some(M::NAME),
+                    bind_group_layouts: &[Some(&layout)],
+                    immediate_size: 0,
+                });
+            let pipelines = std::iter::once(&"simulate")
+                .chain(M::EXTRA_ENTRY_POINTS)
+                .map(|&entry| (entry, pipeline(gpu, Some(&pl), &module, entry)))
+                .collect();
+            (layout, pipelines)
+        })?;
+        let l = &gpu.limits;
+        let binding = l
+            .max_storage_buffer_binding_size
+            .min(l.max_buffer_size)
+            .min(MAX_BINDING_BYTES);
+        let widest = M::INPUT_BYTES
+            .iter()
+            .copied()
+            .chain([size_of::<M::Progress>(), size_of::<M::Outcome>()])
+            .max()
+            .unwrap_or(1) as u64;
+        let by_binding = (binding / widest) as usize;
+        let by_dispatch = l.max_compute_workgroups_per_dimension as usize * WORKGROUP_SIZE as usize;
+        Ok(Kernel {
+            gpu: gpu.clone(),
+            layout,
+            pipelines,
+            batch: by_binding.min(by_dispatch).min(MAX_BATCH),
+            steps_per_dispatch: None,
+            rolled: Arc::new(AtomicBool::new(false)),
+            compile_s: t0.elapsed().as_secs_f64(),
+            timing: PassTiming::Off,
+            model: PhantomData,
+        })
+    }
+
+    /// Wall time of [`Self::new`] (shader module, layouts, the pipelines;
+    /// the driver compiles the shader here), s. On a fresh device this is
+    /// the first-run compile cost, unless the driver keeps an on-disk
+    /// shader cache from earlier processes.
+    pub fn compile_s(&self) -> f64 {
+        self.compile_s
+    }
+
+    /// Writes timestamps at the start and end of each batch's compute pass
+    /// (all its dispatch slices) and accumulates the device time, for
+    /// [`Self::take_gpu_pass_s`]. Costs a query set and a 16-byte readback
+    /// per batch; without `TIMESTAMP_QUERY` on the device it does nothing.
+    pub fn with_pass_timing(mut self) -> Self {
+        self.timing = match self.gpu.timestamp_period_ns() {
+            Some(period_ns) => PassTiming::On {
+                period_ns,
+                clock: Arc::default(),
+            },
+            None => PassTiming::Unsupported,
+        };
+        self
+    }
+
+    /// Device seconds spent in compute passes since the last call (over
+    /// every batch of every entry point, by this kernel or its clones), and
+    /// resets the count; or why there is no such figure.
+    pub fn take_gpu_pass_s(&self) -> Result<f64, String> {
+        match &self.timing {
+            PassTiming::Off => Err(format!(
+                "pass timing is off ({}::with_pass_timing)",
+                M::KERNEL
+            )),
+            PassTiming::Unsupported => Err(format!(
+                "adapter `{}` does not support timestamp queries (TIMESTAMP_QUERY)",
+                self.gpu.info.name
+            )),
+            PassTiming::On { clock, .. } => {
+                let mut c = clock.lock().unwrap_or_else(|p| p.into_inner());
+                let c = std::mem::take(&mut *c);
+                match c.fault {
+                    Some(f) => Err(f),
+                    None => Ok(c.total_s),
+                }
+            }
+        }
+    }
+
+    /// The device.
+    pub fn gpu(&self) -> &Gpu {
+        &self.gpu
+    }
+
+    /// Scenarios per batch: the most that keeps every storage binding
+    /// within the device's (and 128 MiB) limit, the dispatch within its
+    /// workgroup limit, and at most [`MAX_BATCH`].
+    pub fn batch_size(&self) -> usize {
+        self.batch
+    }
+
+    /// Sets a smaller batch size (at least 1; never above the limits).
+    pub fn with_batch_size(mut self, n: usize) -> Self {
+        self.batch = n.clamp(1, self.batch);
+        self
+    }
+
+    /// Fixes the integration steps per dispatch, used as it is (a fault is
+    /// an error). By default each batch is sliced by the model's
+    /// [`KernelModel::steps_per_dispatch`]: for a model with
+    /// [`KernelModel::ADAPTIVE_SLICING`], first as for a driver that unrolls
+    /// the loops of fixed trip count, and again as for one that does not if
+    /// a dispatch faults (the kernel detects any loop cut short).
+    pub fn with_steps_per_dispatch(mut self, n: u32) -> Self {
+        self.steps_per_dispatch = Some(n.max(1));
+        self
+    }
+
+    /// Simulates every scenario in batches of [`Self::batch_size`]: the GPU
+    /// twin of the model's `simulate` for `f32`. Within a batch the
+    /// scenarios run in the model's lane order; the outcomes come back in
+    /// the order of `params`.
+    pub fn simulate(
+        &self,
+        params: &[M::Params],
+        tables: &M::Tables,
+    ) -> Result<Vec<M::Outcome>, GpuError> {
+        let mut out = Vec::with_capacity(params.len());
+        self.simulate_batches(params, tables, |_, outcomes| out.extend(outcomes))?;
+        Ok(out)
+    }
+
+    /// [`Self::simulate`], handing each batch's outcomes (in the order of
+    /// its parameters) to `each` with the batch.
+    pub(super) fn simulate_batches(
+        &self,
+        params: &[M::Params],
+        tables: &M::Tables,
+        mut each: impl FnMut(&M::Batch, Vec<M::Outcome>),
+    ) -> Result<(), GpuError> {
+        for chunk in params.chunks(self.batch) {
+            let batch = M::prepare(chunk, tables);
+            let pass = Pass {
+                entry: "simulate",
+                stage: M::STAGE,
+                steps: M::run_steps(&batch),
+                readback: Readback::Outcomes,
+            };
+            let staging = self.run_batch(&pass, chunk, &batch, tables)?;
+            let lanes: Vec<M::Outcome> = self.gpu.read(&staging)?;
+            if let Some(k) = lanes.iter().position(|o| !M::finished(o)) {
+                return Err(self.device_error(
+                    M::STAGE,
+                    format!("{} {k} of the batch did not finish", M::SCENARIO),
+                ));
+            }
+            let outcomes = match M::order(&batch) {
+                None => lanes,
+                Some(order) => {
+                    let mut out = vec![M::Outcome::default(); lanes.len()];
+                    for (&k, o) in order.iter().zip(lanes) {
+                        out[k] = o;
+                    }
+                    out
+                }
+            };
+            each(&batch, outcomes);
+        }
+        Ok(())
+    }
+
+    /// A device error at `stage`.
+    pub(super) fn device_error(&self, stage: &'static str, message: String) -> GpuError {
+        GpuError::Device {
+            adapter: self.gpu.info.name.clone(),
+            stage,
+            message,
+        }
+    }
+
+    /// One batch through `pass`, sliced as [`Self::with_steps_per_dispatch`]
+    /// says (and sliced again where a model with adaptive slicing faulted);
+    /// the staging buffer of what `pass` reads back.
+    pub(super) fn run_batch(
+        &self,
+        pass: &Pass,
+        params: &[M::Params],
+        batch: &M::Batch,
+        tables: &M::Tables,
+    ) -> Result<wgpu::Buffer, GpuError> {
+        let spd = |unrolled| M::steps_per_dispatch(batch, tables, unrolled);
+        let (slice, retry) = match self.steps_per_dispatch {
+            Some(n) => (n, None),
+            None if !M::ADAPTIVE_SLICING || self.rolled.load(Ordering::Relaxed) => {
+                (spd(false), None)
+            }
+            None => (spd(true), Some(spd(false))),
+        };
+        let n = params.len();
+        let faulted = |faults: u32| {
+            self.device_error(
+                pass.stage,
+                format!(
+                    "{faults} of {n} {}s did not complete their steps within a dispatch \
+                     (a driver limit on loop iterations?); try fewer steps per dispatch",
+                    M::SCENARIO
+                ),
+            )
+        };
+        match self.run_sliced(pass, params, batch, tables, slice)? {
+            Ok(staging) => Ok(staging),
+            Err(faults) => match retry {
+                Some(rolled) if rolled < slice => {
+                    self.rolled.store(true, Ordering::Relaxed);
+                    self.run_sliced(pass, params, batch, tables, rolled)?
+                        .map_err(faulted)
+                }
+                _ => Err(faulted(faults)),
+            },
+        }
+    }
+
+    /// One batch through `pass` in dispatches of `slice` steps, as many as
+    /// the longest run needs (one at least: the first sets every run up),
+    /// in one submission; then the staging buffer of what comes back, or
+    /// the count of scenarios that faulted.
+    fn run_sliced(
+        &self,
+        pass: &Pass,
+        params: &[M::Params],
+        batch: &M::Batch,
+        tables: &M::Tables,
+        slice: u32,
+    ) -> Result<Result<wgpu::Buffer, u32>, GpuError> {
+        let gpu = &self.gpu;
+        let stage = pass.stage;
+        gpu.check(stage)?;
+        let total = pass.steps;
+        let n = params.len();
+        let progress_bytes = (n * size_of::<M::Progress>()) as u64;
+        let label = |what: &str| format!("{} {what}", M::NAME);
+        let pipeline = &self
+            .pipelines
+            .iter()
+            .find(|(entry, _)| *entry == pass.entry)
+            .unwrap_or_else(|| panic!("{} has no entry point `{}`", M::KERNEL, pass.entry))
+            .1;
+        let (out_staging, faults_staging, ticks_staging) = gpu.scoped(stage, || {
+            let queries = match &self.timing {
+                PassTiming::On { .. } => {
+                    Some(gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
+                        label: Some(stage),
+                        ty: wgpu::QueryType::Timestamp,
+                        count: 2,
+                    }))
+                }
+                _ => None,
+            };
+            let tables_buf = storage(
+                gpu,
+                &label("tables"),
+                bytemuck::cast_slice(&M::table_words(tables)),
+            );
+            // Outcomes start with status −1: any left so did not finish.
+            let outcomes = storage(
+                gpu,
+                &label("outcomes"),
+                bytemuck::cast_slice(&vec![M::unfinished(); n]),
+            );
+            let progress = buffer(
+                gpu,
+                &label("progress"),
+                progress_bytes,
+                wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            );
+            let faults = storage(gpu, &label("faults"), bytemuck::bytes_of(&0u32));
+            let inputs: Vec<wgpu::Buffer> = M::inputs(params, batch)
+                .into_iter()
+                .map(|bytes| storage(gpu, &label("inputs"), bytes))
+                .collect();
+            let mut enc = gpu
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(stage) });
+            let mut binds = Vec::new();
+            let mut begin = 0u32;
+            loop {
+                let end = begin.saturating_add(slice).min(total);
+                let dispatch = Dispatch {
+                    n_scenarios: n as u32,
+                    step_begin: begin,
+                    step_end: end,
+                    canary: CANARY_LOOPS,
+                };
+                let globals = upload(
+                    gpu,
+                    &label("globals"),
+                    bytemuck::bytes_of(&M::globals(dispatch, tables)),
+                    wgpu::BufferUsages::UNIFORM,
+                );
+                let fixed = [
+                    (0, &globals),
+                    (1, &tables_buf),
+                    (2, &outcomes),
+                    (3, &progress),
+                    (4, &faults),
+                ];
+                let entries: Vec<wgpu::BindGroupEntry> = fixed
+                    .into_iter()
+                    .chain((INPUT_BINDING..).zip(&inputs))
+                    .map(|(binding, b)| wgpu::BindGroupEntry {
+                        binding,
+                        resource: b.as_entire_binding(),
+                    })
+                    .collect();
+                binds.push(gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some(stage),
+                    layout: &self.layout,
+                    entries: &entries,
+                }));
+                begin = end;
+                if begin >= total {
+                    break;
+                }
+            }
+            {
+                let mut cpass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                    label: Some(stage),
+                    timestamp_writes: queries.as_ref().map(|query_set| {
+                        wgpu::ComputePassTimestampWrites {
+                            query_set,
+                            beginning_of_pass_write_index: Some(0),
+                            end_of_pass_write_index: Some(1),
+                        }
+                    }),
+                });
+                cpass.set_pipeline(pipeline);
+                for bind in &binds {
+                    cpass.set_bind_group(0, bind, &[]);
+                    cpass.dispatch_workgroups(workgroups(n), 1, 1);
+                }
+            }
+            let (src, bytes) = match pass.readback {
+                Readback::Outcomes => (&outcomes, (n * size_of::<M::Outcome>()) as u64),
+                Readback::Progress => (&progress, progress_bytes),
+            };
+            let out_staging = staging(gpu, bytes);
+            enc.copy_buffer_to_buffer(src, 0, &out_staging, 0, bytes);
+            let faults_staging = staging(gpu, 4);
+            enc.copy_buffer_to_buffer(&faults, 0, &faults_staging, 0, 4);
+            // Resolved into a QUERY_RESOLVE buffer, which cannot be mapped.
+            let ticks_staging = queries.as_ref().map(|q| {
+                let resolved = buffer(
+                    gpu,
+                    &label("timestamps"),
+                    16,
+                    wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+                );
+                enc.resolve_query_set(q, 0..2, &resolved, 0);
+                let s = staging(gpu, 16);
+                enc.copy_buffer_to_buffer(&resolved, 0, &s, 0, 16);
+                s
+            });
+            gpu.queue.submit([enc.finish()]);
+            (out_staging, faults_staging, ticks_staging)
+        })?;
+        let faults: Vec<u32> = gpu.read(&faults_staging)?;
+        if let (Some(s), PassTiming::On { period_ns, clock }) = (&ticks_staging, &self.timing) {
+            let ticks: Vec<u64> = gpu.read(s)?;
+            let mut c = clock.lock().unwrap_or_else(|p| p.into_inner());
+            match ticks[1].checked_sub(ticks[0]) {
+                Some(d) => c.total_s += d as f64 * period_ns * 1e-9,
+                None => {
+                    c.fault.get_or_insert_with(|| {
+                        format!(
+                            "adapter `{}` returned pass timestamps out of order",
+                            gpu.info.name
+                        )
+                    });
+                }
+            }
+        }
+        if faults[0] > 0 {
+            return Ok(Err(faults[0]));
+        }
+        Ok(Ok(out_staging))
+    }
 }
 
 pub(super) fn pipeline(
@@ -169,25 +703,7 @@ pub(super) fn workgroups(n: usize) -> u32 {
     (n as u32).div_ceil(WORKGROUP_SIZE)
 }
 
-/// The study tables as the kernel reads them: pulse times, pulse
-/// decelerations, law deflections, law forces; one dummy element when all
-/// are empty (a binding cannot be empty).
-fn table_words(tables: &Tables<f32>) -> Vec<f32> {
-    let mut t = Vec::new();
-    t.extend_from_slice(&tables.pulse_time_s);
-    t.extend_from_slice(&tables.pulse_decel_g);
-    t.extend_from_slice(&tables.law_deflection_m);
-    t.extend_from_slice(&tables.law_force_n);
-    if t.is_empty() {
-        t.push(0.0);
-    }
-    t
-}
-
-pub(super) fn layout_entry(
-    binding: u32,
-    ty: wgpu::BufferBindingType,
-) -> wgpu::BindGroupLayoutEntry {
+fn layout_entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
         visibility: wgpu::ShaderStages::COMPUTE,
@@ -197,474 +713,5 @@ pub(super) fn layout_entry(
             min_binding_size: None,
         },
         count: None,
-    }
-}
-
-/// Which entry point a run dispatches.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Entry {
-    Simulate,
-    /// The raw state after this many steps.
-    Probe(u32),
-}
-
-impl CrashKernel {
-    /// Compiles the kernel for `gpu`.
-    pub fn new(gpu: &Gpu) -> Result<Self, GpuError> {
-        let t0 = Instant::now();
-        let source = shaders::crash_source();
-        let (layout, simulate, probe) = gpu.scoped("shader compilation", || {
-            let module = gpu
-                .device
-                .create_shader_module(wgpu::ShaderModuleDescriptor {
-                    label: Some("crash"),
-                    source: wgpu::ShaderSource::Wgsl(source.into()),
-                });
-            use wgpu::BufferBindingType::{Storage, Uniform};
-            let layout = gpu
-                .device
-                .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                    label: Some("crash"),
-                    entries: &[
-                        layout_entry(0, Uniform),
-                        layout_entry(1, Storage { read_only: true }),
-                        layout_entry(2, Storage { read_only: true }),
-                        layout_entry(3, Storage { read_only: false }),
-                        layout_entry(4, Storage { read_only: false }),
-                        layout_entry(5, Storage { read_only: false }),
-                    ],
-                });
-            let pl = gpu
-                .device
-                .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                    label: Some("crash"),
-                    bind_group_layouts: &[Some(&layout)],
-                    immediate_size: 0,
-                });
-            let simulate = pipeline(gpu, Some(&pl), &module, "simulate");
-            let probe = pipeline(gpu, Some(&pl), &module, "probe");
-            (layout, simulate, probe)
-        })?;
-        let l = &gpu.limits;
-        let binding = l
-            .max_storage_buffer_binding_size
-            .min(l.max_buffer_size)
-            .min(MAX_BINDING_BYTES);
-        let widest = size_of::<CrashParams<f32>>()
-            .max(size_of::<Progress>())
-            .max(size_of::<CrashOutcome<f32>>()) as u64;
-        let by_binding = (binding / widest) as usize;
-        let by_dispatch = l.max_compute_workgroups_per_dimension as usize * WORKGROUP_SIZE as usize;
-        Ok(CrashKernel {
-            gpu: gpu.clone(),
-            layout,
-            simulate,
-            probe,
-            batch: by_binding.min(by_dispatch).min(MAX_BATCH),
-            steps_per_dispatch: None,
-            compile_s: t0.elapsed().as_secs_f64(),
-            timing: PassTiming::Off,
-        })
-    }
-
-    /// Wall time of [`Self::new`] (shader module, layouts, both pipelines;
-    /// the driver compiles the shader here), s. On a fresh device this is
-    /// the first-run compile cost, unless the driver keeps an on-disk
-    /// shader cache from earlier processes.
-    pub fn compile_s(&self) -> f64 {
-        self.compile_s
-    }
-
-    /// Writes timestamps at the start and end of each batch's compute pass
-    /// (all its dispatch slices) and accumulates the device time, for
-    /// [`Self::take_gpu_pass_s`]. Costs a query set and a 16-byte readback
-    /// per batch; without `TIMESTAMP_QUERY` on the device it does nothing.
-    pub fn with_pass_timing(mut self) -> Self {
-        self.timing = match self.gpu.timestamp_period_ns() {
-            Some(period_ns) => PassTiming::On {
-                period_ns,
-                clock: Arc::default(),
-            },
-            None => PassTiming::Unsupported,
-        };
-        self
-    }
-
-    /// Device seconds spent in compute passes since the last call (over
-    /// every batch of `simulate` and `probe`, by this kernel or its clones),
-    /// and resets the count; or why there is no such figure.
-    pub fn take_gpu_pass_s(&self) -> Result<f64, String> {
-        match &self.timing {
-            PassTiming::Off => Err("pass timing is off (CrashKernel::with_pass_timing)".into()),
-            PassTiming::Unsupported => Err(format!(
-                "adapter `{}` does not support timestamp queries (TIMESTAMP_QUERY)",
-                self.gpu.info.name
-            )),
-            PassTiming::On { clock, .. } => {
-                let mut c = clock.lock().unwrap_or_else(|p| p.into_inner());
-                let c = std::mem::take(&mut *c);
-                match c.fault {
-                    Some(f) => Err(f),
-                    None => Ok(c.total_s),
-                }
-            }
-        }
-    }
-
-    /// The device.
-    pub fn gpu(&self) -> &Gpu {
-        &self.gpu
-    }
-
-    /// Scenarios per batch: the most that keeps every storage binding
-    /// within the device's (and 128 MiB) limit, the dispatch within its
-    /// workgroup limit, and at most [`MAX_BATCH`].
-    pub fn batch_size(&self) -> usize {
-        self.batch
-    }
-
-    /// Sets a smaller batch size (at least 1; never above the limits).
-    pub fn with_batch_size(mut self, n: usize) -> Self {
-        self.batch = n.clamp(1, self.batch);
-        self
-    }
-
-    /// Fixes the integration steps per dispatch (default:
-    /// [`steps_per_dispatch`] of the tables).
-    pub fn with_steps_per_dispatch(mut self, n: u32) -> Self {
-        self.steps_per_dispatch = Some(n.max(1));
-        self
-    }
-
-    /// Simulates every scenario: the GPU twin of [`crate::model::simulate`]
-    /// for `f32`, in batches of [`Self::batch_size`].
-    pub fn simulate(
-        &self,
-        params: &[CrashParams<f32>],
-        tables: &Tables<f32>,
-    ) -> Result<Vec<CrashOutcome<f32>>, GpuError> {
-        let mut out = Vec::with_capacity(params.len());
-        for batch in params.chunks(self.batch) {
-            out.extend(self.run(Entry::Simulate, batch, tables)?.0);
-        }
-        Ok(out)
-    }
-
-    /// The state of each scenario after `steps` integration steps from its
-    /// initial state (settling included): the GPU side of the step tests.
-    pub fn probe(
-        &self,
-        params: &[CrashParams<f32>],
-        tables: &Tables<f32>,
-        steps: u32,
-    ) -> Result<Vec<CrashState<f32>>, GpuError> {
-        let mut out = Vec::with_capacity(params.len());
-        for batch in params.chunks(self.batch) {
-            let (_, progress) = self.run(Entry::Probe(steps), batch, tables)?;
-            out.extend(progress.iter().map(|p| p.state));
-        }
-        Ok(out)
-    }
-
-    /// One batch: as many dispatches as the longest run needs, in one
-    /// submission; then the outcomes (simulate) or the progress (probe) and
-    /// the fault count come back.
-    fn run(
-        &self,
-        entry: Entry,
-        params: &[CrashParams<f32>],
-        tables: &Tables<f32>,
-    ) -> Result<(Vec<CrashOutcome<f32>>, Vec<Progress>), GpuError> {
-        if params.is_empty() {
-            return Ok((Vec::new(), Vec::new()));
-        }
-        let gpu = &self.gpu;
-        let stage = match entry {
-            Entry::Simulate => "simulate",
-            Entry::Probe(_) => "probe",
-        };
-        gpu.check(stage)?;
-        // Every run's length, as the kernel derives it (the f32 set-up is
-        // bit-identical on both sides).
-        let total = match entry {
-            Entry::Simulate => params
-                .iter()
-                .map(|p| {
-                    let s = Setup::new(p);
-                    s.settle_steps + s.sim_steps
-                })
-                .max()
-                .unwrap_or(0),
-            Entry::Probe(steps) => steps,
-        };
-        let slice = self
-            .steps_per_dispatch
-            .unwrap_or_else(|| steps_per_dispatch(tables));
-        let n = params.len();
-        let outcome_bytes = (n * size_of::<CrashOutcome<f32>>()) as u64;
-        let progress_bytes = (n * size_of::<Progress>()) as u64;
-        // Outcomes start with status −1: any left so did not finish.
-        let unfinished = CrashOutcome::<f32> {
-            status: -1.0,
-            ..Default::default()
-        };
-        let (out_staging, faults_staging, ticks_staging) = gpu.scoped(stage, || {
-            let queries = match &self.timing {
-                PassTiming::On { .. } => {
-                    Some(gpu.device.create_query_set(&wgpu::QuerySetDescriptor {
-                        label: Some(stage),
-                        ty: wgpu::QueryType::Timestamp,
-                        count: 2,
-                    }))
-                }
-                _ => None,
-            };
-            let params_buf = storage(gpu, "params", bytemuck::cast_slice(params));
-            let tables_buf = storage(gpu, "tables", bytemuck::cast_slice(&table_words(tables)));
-            let outcomes = storage(gpu, "outcomes", bytemuck::cast_slice(&vec![unfinished; n]));
-            let progress = buffer(
-                gpu,
-                "progress",
-                progress_bytes,
-                wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-            );
-            let faults = storage(gpu, "faults", bytemuck::bytes_of(&0u32));
-            let mut enc = gpu
-                .device
-                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some(stage) });
-            let mut binds = Vec::new();
-            let mut begin = 0u32;
-            loop {
-                let end = begin.saturating_add(slice).min(total);
-                let globals = Globals {
-                    n_scenarios: n as u32,
-                    n_pulse: tables.pulse_time_s.len() as u32,
-                    n_law: tables.law_deflection_m.len() as u32,
-                    step_begin: begin,
-                    step_end: end,
-                    ..Default::default()
-                };
-                let globals = upload(
-                    gpu,
-                    "globals",
-                    bytemuck::bytes_of(&globals),
-                    wgpu::BufferUsages::UNIFORM,
-                );
-                let entries = [
-                    (0, &globals),
-                    (1, &params_buf),
-                    (2, &tables_buf),
-                    (3, &outcomes),
-                    (4, &progress),
-                    (5, &faults),
-                ]
-                .map(|(binding, b)| wgpu::BindGroupEntry {
-                    binding,
-                    resource: b.as_entire_binding(),
-                });
-                binds.push(gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some(stage),
-                    layout: &self.layout,
-                    entries: &entries,
-                }));
-                begin = end;
-                if begin >= total {
-                    break;
-                }
-            }
-            {
-                let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                    label: Some(stage),
-                    timestamp_writes: queries.as_ref().map(|query_set| {
-                        wgpu::ComputePassTimestampWrites {
-                            query_set,
-                            beginning_of_pass_write_index: Some(0),
-                            end_of_pass_write_index: Some(1),
-                        }
-                    }),
-                });
-                pass.set_pipeline(match entry {
-                    Entry::Simulate => &self.simulate,
-                    Entry::Probe(_) => &self.probe,
-                });
-                for bind in &binds {
-                    pass.set_bind_group(0, bind, &[]);
-                    pass.dispatch_workgroups(workgroups(n), 1, 1);
-                }
-            }
-            let (src, bytes) = match entry {
-                Entry::Simulate => (&outcomes, outcome_bytes),
-                Entry::Probe(_) => (&progress, progress_bytes),
-            };
-            let out_staging = staging(gpu, bytes);
-            enc.copy_buffer_to_buffer(src, 0, &out_staging, 0, bytes);
-            let faults_staging = staging(gpu, 4);
-            enc.copy_buffer_to_buffer(&faults, 0, &faults_staging, 0, 4);
-            // Resolved into a QUERY_RESOLVE buffer, which cannot be mapped.
-            let ticks_staging = queries.as_ref().map(|q| {
-                let resolved = buffer(
-                    gpu,
-                    "timestamps",
-                    16,
-                    wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-                );
-                enc.resolve_query_set(q, 0..2, &resolved, 0);
-                let s = staging(gpu, 16);
-                enc.copy_buffer_to_buffer(&resolved, 0, &s, 0, 16);
-                s
-            });
-            gpu.queue.submit([enc.finish()]);
-            (out_staging, faults_staging, ticks_staging)
-        })?;
-        let faults: Vec<u32> = gpu.read(&faults_staging)?;
-        if let (Some(s), PassTiming::On { period_ns, clock }) = (&ticks_staging, &self.timing) {
-            let ticks: Vec<u64> = gpu.read(s)?;
-            let mut c = clock.lock().unwrap_or_else(|p| p.into_inner());
-            match ticks[1].checked_sub(ticks[0]) {
-                Some(d) => c.total_s += d as f64 * period_ns * 1e-9,
-                None => {
-                    c.fault.get_or_insert_with(|| {
-                        format!(
-                            "adapter `{}` returned pass timestamps out of order",
-                            gpu.info.name
-                        )
-                    });
-                }
-            }
-        }
-        let fault = |message: String| GpuError::Device {
-            adapter: gpu.info.name.clone(),
-            stage,
-            message,
-        };
-        if faults[0] > 0 {
-            return Err(fault(format!(
-                "{} of {n} scenarios did not complete their steps within a dispatch \
-                 (a driver limit on loop iterations?); try fewer steps per dispatch",
-                faults[0]
-            )));
-        }
-        match entry {
-            Entry::Simulate => {
-                let out: Vec<CrashOutcome<f32>> = gpu.read(&out_staging)?;
-                if let Some(k) = out.iter().position(|o| o.status < 0.0) {
-                    return Err(fault(format!("scenario {k} of the batch did not finish")));
-                }
-                Ok((out, Vec::new()))
-            }
-            Entry::Probe(steps) => {
-                let out: Vec<Progress> = gpu.read(&out_staging)?;
-                if let Some(k) = out.iter().position(|p| p.step != steps) {
-                    return Err(fault(format!(
-                        "scenario {k} of the batch took {} steps, not {steps}",
-                        out[k].step
-                    )));
-                }
-                Ok((Vec::new(), out))
-            }
-        }
-    }
-}
-
-/// One Philox job: a counter and a key (WGSL `PhiloxJob`).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct PhiloxJob {
-    pub counter: [u32; 4],
-    pub key: [u32; 2],
-    pub pad: [u32; 2],
-}
-
-/// A Philox block and its f32 uniform (WGSL `PhiloxResult`).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct PhiloxResult {
-    pub block: [u32; 4],
-    pub uniform: f32,
-    pub pad0: u32,
-    pub pad1: u32,
-    pub pad2: u32,
-}
-
-/// Philox4x32-10 on the device (`shaders/philox.wgsl`), for the
-/// cross-backend stream tests.
-#[derive(Debug)]
-pub struct PhiloxKernel {
-    gpu: Gpu,
-    pipeline: wgpu::ComputePipeline,
-}
-
-impl PhiloxKernel {
-    pub fn new(gpu: &Gpu) -> Result<Self, GpuError> {
-        let source = shaders::philox_source();
-        let pipeline = gpu.scoped("shader compilation", || {
-            let module = gpu
-                .device
-                .create_shader_module(wgpu::ShaderModuleDescriptor {
-                    label: Some("philox"),
-                    source: wgpu::ShaderSource::Wgsl(source.into()),
-                });
-            pipeline(gpu, None, &module, "philox_blocks")
-        })?;
-        Ok(PhiloxKernel {
-            gpu: gpu.clone(),
-            pipeline,
-        })
-    }
-
-    /// The block and f32 uniform of each job.
-    pub fn blocks(&self, jobs: &[PhiloxJob]) -> Result<Vec<PhiloxResult>, GpuError> {
-        let per_dispatch =
-            self.gpu.limits.max_compute_workgroups_per_dimension as usize * WORKGROUP_SIZE as usize;
-        let mut out = Vec::with_capacity(jobs.len());
-        for chunk in jobs.chunks(per_dispatch) {
-            out.extend(self.dispatch(chunk)?);
-        }
-        Ok(out)
-    }
-
-    fn dispatch(&self, jobs: &[PhiloxJob]) -> Result<Vec<PhiloxResult>, GpuError> {
-        let gpu = &self.gpu;
-        let size = (jobs.len() * size_of::<PhiloxResult>()) as u64;
-        let staging = gpu.scoped("philox", || {
-            let jobs_buf = storage(gpu, "jobs", bytemuck::cast_slice(jobs));
-            let out = buffer(
-                gpu,
-                "results",
-                size,
-                wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-            );
-            let staging = staging(gpu, size);
-            let bind = gpu.device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("philox"),
-                layout: &self.pipeline.get_bind_group_layout(0),
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: jobs_buf.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: out.as_entire_binding(),
-                    },
-                ],
-            });
-            let mut enc = gpu
-                .device
-                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
-            {
-                let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
-                    label: Some("philox"),
-                    timestamp_writes: None,
-                });
-                pass.set_pipeline(&self.pipeline);
-                pass.set_bind_group(0, &bind, &[]);
-                pass.dispatch_workgroups(workgroups(jobs.len()), 1, 1);
-            }
-            enc.copy_buffer_to_buffer(&out, 0, &staging, 0, size);
-            gpu.queue.submit([enc.finish()]);
-            staging
-        })?;
-        gpu.read(&staging)
     }
 }

@@ -1,54 +1,80 @@
-//! The WGSL engine: the crash model on the GPU through wgpu (headless), one
-//! invocation per scenario, held to the CPU engine's f32 results. The ride
-//! model's twin ([`RideKernel`], `shaders/ride*.wgsl`) follows the same
-//! rules; its notes are in docs/ride.md §8.10.
+//! The WGSL engine: the crash and ride models on the GPU through wgpu
+//! (headless), one invocation per scenario, held to the CPU engine's f32
+//! results.
 //!
-//! The kernels live in `shaders/`, one file per Rust module they mirror
-//! ([`shaders`]): each WGSL function has a same-named Rust twin in
-//! `src/model/` (`setup` ↔ `Setup::new`, `contact_force`, `edge_contact`,
-//! `face_probe`, `box_depth`, `box_clear`, `obstacle_contact`,
-//! `tether_force`, `joint_torque`, `cholesky_factor`, `cholesky_solve`,
-//! `segment_cgs` (`segment_cg`), `occupant_inertia`, `occupant_loads`,
-//! `body_load`, `accelerations`, `step`, `push_bin`, `run_setup`, …), so the
-//! two read side by side. The host-shared structs (`CrashParams`, `CrashOutcome`,
-//! `CrashState`, `HeadInjury`, [`Globals`], [`Progress`], [`PhiloxJob`],
-//! [`PhiloxResult`]) mirror the `#[repr(C)]` Rust types field for field;
-//! `tests/gpu.rs` parses the WGSL with naga and checks every name, offset and
-//! size against Rust (names against the `CRASH_PARAMS` / `CRASH_OUTPUTS`
-//! registries too), and every WGSL constant against its Rust value.
-//! `shaders/philox.wgsl` is Philox4x32-10 with the cross-backend counter
-//! layout of [`crate::rng`], tested on the device against Random123's known
-//! answers; parameters are still sampled on the CPU.
+//! One driver, [`Kernel<M>`], runs every model: it owns the pipeline, the
+//! buffers, the dispatch loop and its slicing, the progress and fault
+//! protocol, the readback and the pass timing. A model implements
+//! [`KernelModel`] with what differs — its WGSL files, its `#[repr(C)]`
+//! parameters / set-up, outcome, progress and globals, its tables as words,
+//! the host's share of a batch (set-up, lane order) and its steps per
+//! dispatch — and [`CrashKernel`] (`Kernel<CrashModel>`, crash.rs) and
+//! [`RideKernel`] (`Kernel<RideModel>`, ride.rs; docs/ride.md §8.11) are
+//! the driver instantiated for each.
+//!
+//! The kernels live in `shaders/` ([`shaders`]): `common/` holds what every
+//! kernel shares — `kernel.wgsl`, the device side of the driver's protocol
+//! (bindings, `Dispatch`, `Run`, slices, faults, the canary, the `simulate`
+//! entry point), written once; `vec2.wgsl`; `philox.wgsl`; `dist.wgsl` — and
+//! `crash/` and `ride/` one file per Rust module they mirror, named like it
+//! (`crash/dynamics.wgsl` ↔ `src/model/dynamics.rs`, `ride/setup.wgsl` ↔
+//! `src/ride/setup.rs`, `crash/injury.wgsl` ↔ `src/injury.rs`,
+//! `common/philox.wgsl` ↔ `src/rng.rs`, …).
+//! Each WGSL function has a same-named Rust twin (`setup` ↔ `Setup::new`,
+//! `contact_force`, `edge_contact`, `face_probe`, `box_depth`, `box_clear`,
+//! `obstacle_contact`, `tether_force`, `joint_torque`, `cholesky_factor`,
+//! `cholesky_solve`, `segment_cgs` (`segment_cg`), `occupant_inertia`,
+//! `occupant_loads`, `body_load`, `accelerations`, `step`, `push_bin`,
+//! `run_setup`, …), so the two read side by side. A model's `mod.wgsl`
+//! declares its host-shared types under the names the protocol reads
+//! (`Globals`, `Progress`, `Outcome`) and the protocol's hooks
+//! (`begin_scenario`, `run_length`, `start_run`, `load_run`, `store_run`,
+//! `advance_run`, `finish_run`).
+//!
+//! The host-shared structs (`CrashParams`, `CrashOutcome`, `CrashState`,
+//! `HeadInjury`, [`CrashGlobals`], [`CrashProgress`], the ride set-up and
+//! its parts, [`Dispatch`], [`Run`], [`PhiloxJob`], [`PhiloxResult`], …)
+//! mirror the `#[repr(C)]` Rust types field for field: `tests/gpu.rs` and
+//! `tests/ride_gpu.rs` parse the WGSL with naga and check every name,
+//! offset and size against Rust (names against the `CRASH_PARAMS` /
+//! `CRASH_OUTPUTS` / `RIDE_OUTPUTS` registries too), and the WGSL
+//! constants against their Rust values. `shaders/common/philox.wgsl` is Philox4x32-10
+//! with the cross-backend counter layout of [`crate::rng`], tested on the
+//! device against Random123's known answers; parameters are still sampled
+//! on the CPU.
 //!
 //! Data flow: parameters are sampled on the CPU (as for the CPU engine),
-//! uploaded as `CrashParams<f32>`, integrated on the device, and only the
-//! per-scenario `CrashOutcome<f32>` comes back. Batches are split so that no
+//! uploaded (`CrashParams<f32>` as they are; the ride set-ups derived on
+//! the host first, as the CPU engine does), integrated on the device, and
+//! only the per-scenario outcome comes back. Batches are split so that no
 //! storage binding exceeds the device's limit (at most 128 MiB) and no
 //! dispatch exceeds its workgroup limit (65 535 per dimension). The engine
 //! keeps two batches in flight: while one is sampled, integrated and read
 //! back, the rows of the one before are summarised and written.
 //!
-//! Dispatch slicing: a batch is integrated in slices of a few hundred steps,
-//! one dispatch each (all in one submission), with every scenario's run
-//! state ([`Progress`]: state, trackers, step count, health) kept in a
-//! storage buffer in between. Mesa's lavapipe ends all loops of an
-//! invocation after 65 535 iterations in total, far fewer than one scenario
-//! needs; short dispatches also stay clear of desktop drivers' watchdogs.
-//! Each dispatch checks that every scenario is where it should be and
-//! counts those that are not, so a driver that cuts a loop short is an
-//! error, not a wrong outcome. Results do not depend on the slicing
-//! (tested).
+//! Dispatch slicing: a batch is integrated in slices of steps, one dispatch
+//! each (all in one submission), with every scenario's run state (its
+//! model's progress: state, trackers, and a [`Run`]: step count, health)
+//! kept in a storage buffer in between. Mesa's lavapipe ends all loops of
+//! an invocation after 65 535 iterations in total, far fewer than one
+//! scenario needs; short dispatches also stay clear of desktop drivers'
+//! watchdogs. Each dispatch checks that every scenario is where it should
+//! be and ends with a canary loop of [`CANARY_LOOPS`] iterations, and
+//! counts once each scenario that is not or whose canary came short, so a
+//! driver that cuts a loop short is an error (or, for a model with
+//! [`KernelModel::ADAPTIVE_SLICING`], a reason to slice finer), not a wrong
+//! outcome. Results do not depend on the slicing (tested).
 //!
 //! Errors: each batch runs inside out-of-memory and validation error scopes,
 //! and a device-lost callback records the loss; either ends the batch with a
 //! [`GpuError`] that says what happened (the engine then stops, or falls back
 //! to the CPU under `--backend auto`).
 //!
-//! Timing (for `bench`): [`CrashKernel::compile_s`] is the wall time of
-//! compiling the kernel; with [`CrashKernel::with_pass_timing`] on a device
+//! Timing (for `bench`): [`Kernel::compile_s`] is the wall time of
+//! compiling the kernel; with [`Kernel::with_pass_timing`] on a device
 //! with `TIMESTAMP_QUERY` (requested where the adapter has it), each batch's
 //! compute pass writes timestamps at its start and end, and
-//! [`CrashKernel::take_gpu_pass_s`] sums the device time. Off by default:
+//! [`Kernel::take_gpu_pass_s`] sums the device time. Off by default:
 //! no query sets, no extra readback.
 //!
 //! # Mirroring notes
@@ -78,22 +104,27 @@
 //!   barely lifts past the tip limit) can flip. `tests/gpu.rs` measures it.
 
 mod context;
+mod crash;
 mod kernel;
-mod ride_kernel;
+mod philox;
+mod ride;
 pub mod shaders;
 
 pub use context::{Gpu, GpuError, GpuInfo};
-pub use kernel::{
-    CrashKernel, Globals, LOOP_BUDGET, MAX_BATCH, PhiloxJob, PhiloxKernel, PhiloxResult, Progress,
-    TRACKER_WORDS, steps_per_dispatch,
+pub use crash::{
+    CrashGlobals, CrashKernel, CrashModel, CrashProgress, TRACKER_WORDS, steps_per_dispatch,
 };
-// The ride model's twin (shaders/ride*.wgsl; docs/ride.md §8.10).
-pub use ride_kernel::{
-    CANARY_LOOPS, GpuLimits, GpuPolyline, GpuRideSetup, GpuWheel, RIDE_TRACKER_WORDS, RideGlobals,
-    RideKernel, RideProgress, TRACK_LEFT, TRACK_RIGHT, ride_steps_per_dispatch,
+pub use kernel::{
+    CANARY_LOOPS, Dispatch, Kernel, KernelModel, LOOP_BUDGET, MAX_BATCH, RUN_ENDED, RUN_FAULTED,
+    Run,
+};
+pub use philox::{PhiloxJob, PhiloxKernel, PhiloxResult};
+pub use ride::{
+    GpuLimits, GpuPolyline, GpuRideSetup, GpuWheel, RIDE_TRACKER_WORDS, RideBatch, RideGlobals,
+    RideKernel, RideModel, RideProgress, TRACK_LEFT, TRACK_RIGHT, ride_steps_per_dispatch,
 };
 
-/// Invocations per workgroup of every kernel (`@workgroup_size(64)`).
+/// Invocations per workgroup of every kernel (WGSL `WORKGROUP_SIZE`).
 pub const WORKGROUP_SIZE: u32 = 64;
 
 /// The largest storage binding a batch will use, even where the device

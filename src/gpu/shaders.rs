@@ -19,10 +19,12 @@ macro_rules! shader_file {
 }
 
 /// The crash model kernel (`simulate`, `probe`), each file the twin of the
-/// Rust module named in its header: vec2.rs, params.rs, outcome.rs,
-/// injury.rs, pulse.rs, geometry.rs, dynamics.rs, model/mod.rs.
+/// Rust module named in its header: vec2.rs, gpu/kernel.rs (the driver's
+/// protocol), params.rs, outcome.rs, injury.rs, pulse.rs, geometry.rs,
+/// dynamics.rs, model/mod.rs.
 pub const CRASH_FILES: &[ShaderFile] = &[
     shader_file!("common/vec2.wgsl"),
+    shader_file!("common/kernel.wgsl"),
     shader_file!("crash/params.wgsl"),
     shader_file!("crash/outcome.wgsl"),
     shader_file!("crash/injury.wgsl"),
@@ -45,6 +47,7 @@ pub const PHILOX_FILES: &[ShaderFile] = &[
 /// for the IEEE classification helpers.
 pub const RIDE_FILES: &[ShaderFile] = &[
     shader_file!("common/vec2.wgsl"),
+    shader_file!("common/kernel.wgsl"),
     shader_file!("ride/setup.wgsl"),
     shader_file!("ride/profile.wgsl"),
     shader_file!("ride/filter.wgsl"),
