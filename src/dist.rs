@@ -316,16 +316,16 @@ fn choice_index(u: f64, count: usize, weights: &[f64]) -> usize {
 #[allow(clippy::excessive_precision)] // the published digits, verbatim
 const SQRT_2PI: f64 = 2.506_628_274_631_000_502_415_765_284_811;
 #[allow(clippy::excessive_precision)] // the published digits, verbatim
-const FRAC_1_SQRT_2PI: f64 = 0.398_942_280_401_432_677_939_946_059_934;
+pub(crate) const FRAC_1_SQRT_2PI: f64 = 0.398_942_280_401_432_677_939_946_059_934;
 /// Cody's split between the central and the tail approximations.
-const CODY_SPLIT: f64 = 0.66291;
+pub(crate) const CODY_SPLIT: f64 = 0.66291;
 /// √32: Cody's split between the two tail approximations.
 #[allow(clippy::excessive_precision)] // the published digits, verbatim
-const SQRT_32: f64 = 5.656_854_249_492_380_195_206_754_896_838;
+pub(crate) const SQRT_32: f64 = 5.656_854_249_492_380_195_206_754_896_838;
 
 /// Cody's coefficients: central range |x| ≤ 0.66291, Φ(x) − ½ = x·A(x²)/B(x²).
 #[allow(clippy::excessive_precision)] // the published digits, verbatim
-const CODY_A: [f64; 5] = [
+pub(crate) const CODY_A: [f64; 5] = [
     2.2352520354606839287,
     161.02823106855587881,
     1067.6894854603709582,
@@ -333,7 +333,7 @@ const CODY_A: [f64; 5] = [
     0.065682337918207449113,
 ];
 #[allow(clippy::excessive_precision)] // the published digits, verbatim
-const CODY_B: [f64; 4] = [
+pub(crate) const CODY_B: [f64; 4] = [
     47.20258190468824187,
     976.09855173777669322,
     10260.932208618978205,
@@ -341,7 +341,7 @@ const CODY_B: [f64; 4] = [
 ];
 /// 0.66291 < y ≤ √32: Q(y)·e^{y²/2} = C(y)/D(y).
 #[allow(clippy::excessive_precision)] // the published digits, verbatim
-const CODY_C: [f64; 9] = [
+pub(crate) const CODY_C: [f64; 9] = [
     0.39894151208813466764,
     8.8831497943883759412,
     93.506656132177855979,
@@ -353,7 +353,7 @@ const CODY_C: [f64; 9] = [
     1.0765576773720192317e-8,
 ];
 #[allow(clippy::excessive_precision)] // the published digits, verbatim
-const CODY_D: [f64; 8] = [
+pub(crate) const CODY_D: [f64; 8] = [
     22.266688044328115691,
     235.38790178262499861,
     1519.377599407554805,
@@ -365,7 +365,7 @@ const CODY_D: [f64; 8] = [
 ];
 /// y > √32: Q(y)·e^{y²/2} = (1/√(2π) − z·P(z)/Q(z))/y with z = 1/y².
 #[allow(clippy::excessive_precision)] // the published digits, verbatim
-const CODY_P: [f64; 6] = [
+pub(crate) const CODY_P: [f64; 6] = [
     0.21589853405795699,
     0.1274011611602473639,
     0.022235277870649807,
@@ -374,7 +374,7 @@ const CODY_P: [f64; 6] = [
     0.02307344176494017303,
 ];
 #[allow(clippy::excessive_precision)] // the published digits, verbatim
-const CODY_Q: [f64; 5] = [
+pub(crate) const CODY_Q: [f64; 5] = [
     1.28426009614491121,
     0.468238212480865118,
     0.0659881378689285515,

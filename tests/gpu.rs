@@ -22,13 +22,14 @@ use std::mem::{offset_of, size_of};
 use std::path::Path;
 use std::sync::OnceLock;
 
+use chairsim::gpu::shaders::{self, RustValue};
 use chairsim::gpu::{
     CrashGlobals, CrashKernel, CrashProgress, Dispatch, Gpu, PhiloxJob, PhiloxKernel, PhiloxResult,
-    Run, TRACKER_WORDS, shaders,
+    Run, TRACKER_WORDS,
 };
 use chairsim::injury::HeadInjury;
 use chairsim::model::dynamics::{self, CrashState};
-use chairsim::model::geometry::{self, Setup};
+use chairsim::model::geometry::Setup;
 use chairsim::model::outcome::{self, CRASH_OUTPUTS, CrashOutcome};
 use chairsim::model::{Tables, simulate};
 use chairsim::params::{self, CRASH_PARAMS, CrashParams};
@@ -292,160 +293,248 @@ fn geometry_ring_len() -> usize {
     chairsim::injury::INJURY_RING_LEN
 }
 
-/// A WGSL constant's value as f64: from naga's IR for typed constants;
-/// abstract ones (folded away by naga) from their literal in the source.
-fn wgsl_const(module: &naga::Module, name: &str) -> f64 {
-    let sources = [shaders::crash_source(), shaders::philox_source()];
-    for line in sources.iter().flat_map(|s| s.lines()) {
-        let Some(rest) = line.strip_prefix("const ") else {
+/// The module-scope `const` declarations of a WGSL file, by name (a line
+/// that starts with `const`; comments stripped).
+fn declared_constants(source: &str) -> Vec<String> {
+    source
+        .lines()
+        .filter_map(|line| {
+            let code = line.split("//").next().unwrap();
+            let rest = code.strip_prefix("const ")?;
+            Some(
+                rest.trim_start()
+                    .chars()
+                    .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                    .collect(),
+            )
+        })
+        .collect()
+}
+
+/// A WGSL constant's value.
+#[derive(Debug)]
+enum WgslValue {
+    Int(i64),
+    F32(f32),
+    /// An abstract constant (a literal or a constant expression), which
+    /// naga folds in f64 and leaves out of the module: read back through a
+    /// typed f64 constant.
+    Abstract(f64),
+    F32s(Vec<f32>),
+}
+
+/// The value of every `const` declared in `files` (one kernel): typed ones
+/// from naga's IR, abstract ones (which naga drops) through an f64 constant
+/// appended to the source for each.
+fn wgsl_constants(files: &[shaders::ShaderFile]) -> std::collections::BTreeMap<String, WgslValue> {
+    use naga::{Expression, Literal};
+    let source = shaders::module_source(files);
+    let module = parse(&source);
+    let scalar = |e: &Expression| -> Option<WgslValue> {
+        Some(match *e {
+            Expression::Literal(Literal::U32(v)) => WgslValue::Int(v.into()),
+            Expression::Literal(Literal::I32(v)) => WgslValue::Int(v.into()),
+            Expression::Literal(Literal::F32(v)) => WgslValue::F32(v),
+            _ => return None,
+        })
+    };
+    let mut values = std::collections::BTreeMap::new();
+    for (_, c) in module.constants.iter() {
+        let name = c.name.clone().expect("named constants");
+        let init = &module.global_expressions[c.init];
+        let value = match init {
+            Expression::Compose { components, .. } => WgslValue::F32s(
+                components
+                    .iter()
+                    .map(|&h| match scalar(&module.global_expressions[h]) {
+                        Some(WgslValue::F32(v)) => v,
+                        other => panic!("{name}: element {other:?}"),
+                    })
+                    .collect(),
+            ),
+            e => scalar(e).unwrap_or_else(|| panic!("{name}: unexpected initialiser {e:?}")),
+        };
+        values.insert(name, value);
+    }
+    let declared: Vec<String> = files
+        .iter()
+        .flat_map(|f| declared_constants(f.source))
+        .collect();
+    for name in values.keys() {
+        assert!(
+            declared.contains(name),
+            "WGSL constant `{name}` not declared at the start of a line"
+        );
+    }
+    let mut probe = source.clone();
+    for name in declared.iter().filter(|n| !values.contains_key(*n)) {
+        probe.push_str(&format!("const VALUE_OF_{name}: f64 = {name};\n"));
+    }
+    let probe_module = parse(&probe);
+    for (_, c) in probe_module.constants.iter() {
+        let Some(name) = c.name.as_deref().and_then(|n| n.strip_prefix("VALUE_OF_")) else {
             continue;
         };
-        let Some((lhs, rhs)) = rest.split_once('=') else {
-            continue;
+        match probe_module.global_expressions[c.init] {
+            Expression::Literal(Literal::F64(v)) => {
+                values.insert(name.into(), WgslValue::Abstract(v))
+            }
+            ref e => panic!("{name}: unexpected value {e:?}"),
         };
-        if lhs.trim() == name {
-            let text = rhs.trim().trim_end_matches(';').trim();
-            if let Ok(v) = text.parse::<f64>() {
-                return v;
+    }
+    values
+}
+
+/// Whether a WGSL value equals its Rust counterpart, as [`RustValue`] says.
+fn equal(wgsl: &WgslValue, rust: &RustValue) -> bool {
+    match (wgsl, rust) {
+        (WgslValue::Int(w), RustValue::Int(r)) => w == r,
+        (WgslValue::Abstract(w), RustValue::Int(r)) => *w == *r as f64,
+        (WgslValue::Abstract(w), RustValue::Float(r)) => w == r,
+        (WgslValue::F32(w), RustValue::Float(r) | RustValue::F32(r)) => *w == *r as f32,
+        (WgslValue::Abstract(w), RustValue::F32(r)) => *w as f32 == *r as f32,
+        (WgslValue::F32s(w), RustValue::F32s(r)) => {
+            w.len() == r.len() && w.iter().zip(r).all(|(w, r)| *w == *r as f32)
+        }
+        _ => false,
+    }
+}
+
+/// What is wrong with the constants of a kernel's files: a `const` without
+/// a Rust counterpart in its file's table (`ShaderFile::constants`), a
+/// counterpart of no `const`, or a value that differs.
+fn constant_mismatches(files: &[shaders::ShaderFile]) -> Vec<String> {
+    let values = wgsl_constants(files);
+    let mut wrong = Vec::new();
+    for f in files {
+        let declared = declared_constants(f.source);
+        let table = (f.constants)();
+        for name in &declared {
+            if !table.iter().any(|(n, _)| n == name) {
+                wrong.push(format!(
+                    "shaders/{}: `{name}` has no Rust counterpart",
+                    f.name
+                ));
+            }
+        }
+        for (name, rust) in &table {
+            if !declared.iter().any(|n| n == name) {
+                wrong.push(format!("shaders/{}: declares no `{name}`", f.name));
+            } else if !equal(&values[*name], rust) {
+                wrong.push(format!(
+                    "shaders/{}: {name} = {:?} in WGSL, {rust:?} in Rust",
+                    f.name, values[*name]
+                ));
             }
         }
     }
-    for (_, c) in module.constants.iter() {
-        if c.name.as_deref() != Some(name) {
-            continue;
-        }
-        return match &module.global_expressions[c.init] {
-            naga::Expression::Literal(l) => match *l {
-                naga::Literal::F32(v) => v as f64,
-                naga::Literal::U32(v) => v as f64,
-                naga::Literal::I32(v) => v as f64,
-                naga::Literal::F64(v) | naga::Literal::AbstractFloat(v) => v,
-                naga::Literal::AbstractInt(v) => v as f64,
-                ref other => panic!("{name}: unexpected literal {other:?}"),
-            },
-            other => panic!("{name}: not a literal: {other:?}"),
-        };
-    }
-    panic!("no WGSL constant `{name}`");
+    wrong
 }
 
+/// Every `const` of every WGSL file of every kernel has its Rust value in
+/// the file's table, and is equal to it; the table names nothing else. A
+/// new WGSL constant without a Rust counterpart fails here.
 #[test]
 fn wgsl_constants_equal_the_rust_constants() {
-    use dynamics::*;
-    use geometry::*;
-    let module = crash_module();
-    let exact: &[(&str, f64)] = &[
-        ("OCCUPANT_RIGID", params::OCCUPANT_RIGID as f64),
-        ("TIEDOWNS_NONE", params::TIEDOWNS_NONE as f64),
-        ("TIEDOWNS_STRAPS", params::TIEDOWNS_STRAPS as f64),
-        ("TIEDOWNS_DOCKING", params::TIEDOWNS_DOCKING as f64),
-        ("FACING_REARWARD", params::FACING_REARWARD as f64),
-        ("OBSTACLE_NONE", params::OBSTACLE_NONE as f64),
-        ("OBSTACLE_TABLE", params::OBSTACLE_TABLE as f64),
-        ("OBSTACLE_BULKHEAD", params::OBSTACLE_BULKHEAD as f64),
-        ("OBSTACLE_SEATBACK", params::OBSTACLE_SEATBACK as f64),
-        ("PULSE_HALF_SINE", params::PULSE_HALF_SINE as f64),
-        ("PULSE_TRIANGLE", params::PULSE_TRIANGLE as f64),
-        ("PULSE_RECT", params::PULSE_RECT as f64),
-        ("PULSE_TRAPEZOID", params::PULSE_TRAPEZOID as f64),
-        ("PULSE_FILE", params::PULSE_FILE as f64),
-        ("STATUS_OK", outcome::STATUS_OK as f64),
-        ("STATUS_NONFINITE", outcome::STATUS_NONFINITE as f64),
-        ("STATUS_UNSTABLE", outcome::STATUS_UNSTABLE as f64),
-        ("PELVIS", PELVIS as f64),
-        ("TORSO", TORSO as f64),
-        ("HEAD", HEAD as f64),
-        ("SHANK", SHANK as f64),
-        ("MASS_FRACTION_PELVIS", MASS_FRACTION[0]),
-        ("MASS_FRACTION_TORSO", MASS_FRACTION[1]),
-        ("MASS_FRACTION_HEAD", MASS_FRACTION[2]),
-        ("MASS_FRACTION_SHANK", MASS_FRACTION[3]),
-        ("THIGH_LENGTH", THIGH_LENGTH),
-        ("SHANK_LENGTH", SHANK_LENGTH),
-        ("FOOT_LENGTH", FOOT_LENGTH),
-        ("ANKLE_HEIGHT", ANKLE_HEIGHT),
-        ("HIP_TO_SHOULDER", HIP_TO_SHOULDER),
-        ("NECK_TO_HEAD_CG", NECK_TO_HEAD_CG),
-        ("HIP_HEIGHT", HIP_HEIGHT),
-        ("HIP_FORWARD_OF_BACK", HIP_FORWARD_OF_BACK),
-        ("TORSO_HALF_DEPTH", TORSO_HALF_DEPTH),
-        ("HEAD_RADIUS", HEAD_RADIUS),
-        ("CHEST_RADIUS", CHEST_RADIUS),
-        ("KNEE_RADIUS", KNEE_RADIUS),
-        ("TOE_RADIUS", TOE_RADIUS),
-        ("BUTTOCK_RADIUS", BUTTOCK_RADIUS),
-        ("LUMBAR_EXTENSION_STOP_RAD", LUMBAR_EXTENSION_STOP_RAD),
-        ("LUMBAR_STOP_STIFFNESS", LUMBAR_STOP_STIFFNESS),
-        ("LUMBAR_STOP_DAMPING", LUMBAR_STOP_DAMPING),
-        ("NECK_EXTENSION_STOP_RAD", NECK_EXTENSION_STOP_RAD),
-        ("NECK_STOP_STIFFNESS", NECK_STOP_STIFFNESS),
-        ("NECK_STOP_DAMPING", NECK_STOP_DAMPING),
-        ("KNEE_FLEXION_STOP_RAD", KNEE_FLEXION_STOP_RAD),
-        ("KNEE_STOP_STIFFNESS", KNEE_STOP_STIFFNESS),
-        ("KNEE_STOP_DAMPING", KNEE_STOP_DAMPING),
-        ("BELT_DAMPING", BELT_DAMPING),
-        ("MAX_PENETRATION_M", MAX_PENETRATION_M),
-        ("TIP_LIFT_M", TIP_LIFT_M),
-        ("SETTLE_TAU_S", SETTLE_TAU_S),
-        ("N_CONTACTS", N_CONTACTS as f64),
-        ("C_REAR_WHEEL", C_REAR_WHEEL as f64),
-        ("C_CASTOR", C_CASTOR as f64),
-        ("C_PLATE_EDGE_FLOOR", C_PLATE_EDGE_FLOOR as f64),
-        ("C_BACK_TOP_FLOOR", C_BACK_TOP_FLOOR as f64),
-        ("C_SEAT_ISCHIAL", C_SEAT_ISCHIAL as f64),
-        ("C_SEAT_THIGH", C_SEAT_THIGH as f64),
-        ("C_BACK_PELVIS", C_BACK_PELVIS as f64),
-        ("C_BACK_LUMBAR", C_BACK_LUMBAR as f64),
-        ("C_BACK_UPPER", C_BACK_UPPER as f64),
-        ("C_PLATE_HEEL", C_PLATE_HEEL as f64),
-        ("C_PLATE_BALL", C_PLATE_BALL as f64),
-        ("C_PLATE_EDGE_SOLE", C_PLATE_EDGE_SOLE as f64),
-        ("C_OBSTACLE", C_OBSTACLE as f64),
-        ("N_OBSTACLE_SPHERES", N_OBSTACLE_SPHERES as f64),
-        ("C_OBSTACLE_EDGES", C_OBSTACLE_EDGES as f64),
-        ("N_OBSTACLE_EDGES", N_OBSTACLE_EDGES as f64),
-        ("N_OBSTACLE_PARTS", N_OBSTACLE_PARTS as f64),
-        ("MAX_EDGE_DEFLECTION_M", MAX_EDGE_DEFLECTION_M),
-        ("C_FLOOR", C_FLOOR as f64),
-        ("N_FLOOR_PARTS", N_FLOOR_PARTS as f64),
-        ("HIC15_BINS", chairsim::injury::HIC15_BINS as f64),
-        ("HIC36_BINS", chairsim::injury::HIC36_BINS as f64),
-        ("CLIP_BINS", chairsim::injury::CLIP_BINS as f64),
-        ("INJURY_RING_LEN", chairsim::injury::INJURY_RING_LEN as f64),
-        ("PI", std::f64::consts::PI),
-    ];
-    for &(name, rust) in exact {
-        assert_eq!(wgsl_const(&module, name), rust, "{name}");
-    }
-    // Typed f32 constants: equal to the Rust f64 rounded to f32.
-    for (name, rust) in [
-        ("G", chairsim::model::pulse::G),
-        ("INJURY_BIN_S", chairsim::injury::INJURY_BIN_S),
-    ] {
-        assert_eq!(wgsl_const(&module, name), rust as f32 as f64, "{name}");
+    for (kernel, files) in shaders::KERNELS {
+        let wrong = constant_mismatches(files);
+        assert!(wrong.is_empty(), "{kernel} kernel:\n{}", wrong.join("\n"));
     }
     // The part codes (WGSL functions over constant arrays) are checked
     // through the scenario tests' contact_part agreement.
-    assert_eq!(OBSTACLE_SPHERE_CODES, [1, 2, 3, 4, 5, 7]);
-    assert_eq!(FLOOR_PART_CODES, [1, 2, 4, 5, 6]);
-    let philox = parse(&shaders::philox_source());
-    for (name, rust) in [
-        ("PHILOX_M0", rng::PHILOX_M0),
-        ("PHILOX_M1", rng::PHILOX_M1),
-        ("PHILOX_W0", rng::PHILOX_W0),
-        ("PHILOX_W1", rng::PHILOX_W1),
-        ("PHILOX_ROUNDS", rng::PHILOX_ROUNDS),
-    ] {
-        assert_eq!(wgsl_const(&philox, name), rust as f64, "{name}");
+    assert_eq!(dynamics::OBSTACLE_SPHERE_CODES, [1, 2, 3, 4, 5, 7]);
+    assert_eq!(dynamics::FLOOR_PART_CODES, [1, 2, 4, 5, 6]);
+}
+
+/// The check itself: an unlisted constant, a stale entry and each kind of
+/// wrong value are found.
+#[test]
+fn the_constants_check_finds_what_differs() {
+    let file = shaders::ShaderFile {
+        name: "check.wgsl",
+        twin: "tests/gpu.rs",
+        source: "const LISTED: u32 = 3u;\n\
+                 const NEW: u32 = 1u;\n\
+                 const TYPED: f32 = 0.1;\n\
+                 const ABSTRACT = 0.1;\n\
+                 const FOLDED = 2.0 * ABSTRACT;\n\
+                 const ARRAY = array<f32, 2>(1.0, 2.0);\n",
+        constants: || {
+            vec![
+                ("LISTED", RustValue::Int(3)),
+                ("TYPED", RustValue::Float(0.1)),
+                ("ABSTRACT", RustValue::Float(0.1)),
+                ("FOLDED", RustValue::Float(0.2)),
+                ("ARRAY", RustValue::F32s(vec![1.0, 2.0])),
+                ("GONE", RustValue::Int(0)),
+            ]
+        },
+    };
+    assert_eq!(
+        constant_mismatches(&[file]),
+        [
+            "shaders/check.wgsl: `NEW` has no Rust counterpart",
+            "shaders/check.wgsl: declares no `GONE`",
+        ]
+    );
+    let wrong = shaders::ShaderFile {
+        constants: || {
+            vec![
+                ("LISTED", RustValue::Int(4)),
+                ("NEW", RustValue::Float(1.0)),
+                // Abstract: exact in f64, not only in f32.
+                ("TYPED", RustValue::Float(0.1 + 1e-12)),
+                ("ABSTRACT", RustValue::Float(0.1 + 1e-12)),
+                ("FOLDED", RustValue::F32(0.3)),
+                ("ARRAY", RustValue::F32s(vec![1.0, 2.0, 3.0])),
+            ]
+        },
+        ..file
+    };
+    let found = constant_mismatches(&[wrong]);
+    let names: Vec<&str> = found.iter().map(|m| m.split(' ').nth(1).unwrap()).collect();
+    // TYPED is f32: 0.1 + 1e-12 rounds to the same f32.
+    assert_eq!(
+        names,
+        ["LISTED", "NEW", "ABSTRACT", "FOLDED", "ARRAY"],
+        "{found:?}"
+    );
+}
+
+/// Every WGSL file is in a kernel, and names its Rust twin, which exists.
+#[test]
+fn every_wgsl_file_is_in_a_kernel_and_has_a_rust_twin() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let listed: Vec<&str> = shaders::KERNELS
+        .iter()
+        .flat_map(|(_, files)| files.iter())
+        .map(|f| f.name)
+        .collect();
+    for dir in ["common", "crash", "ride"] {
+        for entry in std::fs::read_dir(root.join("shaders").join(dir)).unwrap() {
+            let name = format!("{dir}/{}", entry.unwrap().file_name().to_string_lossy());
+            assert!(
+                listed.contains(&name.as_str()),
+                "shaders/{name} is in no kernel"
+            );
+        }
+    }
+    for (_, files) in shaders::KERNELS {
+        for f in *files {
+            assert!(
+                root.join(f.twin).is_file(),
+                "shaders/{}: no twin {}",
+                f.name,
+                f.twin
+            );
+        }
     }
 }
 
 #[test]
 fn every_kernel_validates() {
-    for (what, source) in [
-        ("crash", shaders::crash_source()),
-        ("philox", shaders::philox_source()),
-    ] {
+    for (what, files) in shaders::KERNELS {
+        let source = shaders::module_source(files);
         let module = parse(&source);
         naga::valid::Validator::new(
             naga::valid::ValidationFlags::all(),

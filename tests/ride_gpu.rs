@@ -2,7 +2,8 @@
 //!
 //! * Layout (no adapter needed): naga parses and validates the ride WGSL,
 //!   and every host-shared struct's member names, offsets and size equal
-//!   the `#[repr(C)]` Rust type's; the WGSL constants equal Rust's.
+//!   the `#[repr(C)]` Rust type's (the WGSL constants, every kernel's, are
+//!   checked against Rust's by tests/gpu.rs).
 //! * Agreement: scenarios sampled over the ride parameters' typical ranges
 //!   (ditch, step and combined roads, every obstacle side, both
 //!   accelerometers) on the GPU and on the CPU at f32, output by output.
@@ -22,7 +23,7 @@
 use std::mem::{offset_of, size_of};
 use std::sync::OnceLock;
 
-use chairsim::comfort::{Annoyance, ComfortClass};
+use chairsim::comfort::ComfortClass;
 use chairsim::gpu::{
     Dispatch, Gpu, GpuLimits, GpuPolyline, GpuRideSetup, GpuWheel, RIDE_TRACKER_WORDS, RideGlobals,
     RideKernel, RideProgress, Run, shaders,
@@ -30,13 +31,13 @@ use chairsim::gpu::{
 use chairsim::model::OutputKind;
 use chairsim::params::Kind;
 use chairsim::ride::dynamics::RideState;
-use chairsim::ride::filter::{FILTER_STATE, MAX_SECTIONS, StreamingWeighting};
+use chairsim::ride::filter::StreamingWeighting;
 use chairsim::ride::outcome::{self, RIDE_OUTPUTS, RideOutcome};
 use chairsim::ride::params::{
     ACCEL_STRAPDOWN, PROFILE_COMBINED, PROFILE_DITCH, PROFILE_FILE, PROFILE_STEP, SIDE_LEFT,
 };
-use chairsim::ride::profile::{MAX_VERTICES, builtin_track};
-use chairsim::ride::setup::{self, PointJ, RideSetup};
+use chairsim::ride::profile::builtin_track;
+use chairsim::ride::setup::{PointJ, RideSetup};
 use chairsim::ride::{Limits, RIDE_PARAMS, RideParams, RideTables, limits, simulate};
 use chairsim::rng::Philox;
 
@@ -252,6 +253,9 @@ fn the_state_outcome_limits_and_kernel_structs_mirror_the_rust_layout() {
         assert_eq!(out.iter().find(|r| r.0 == name).unwrap().1, offset);
     }
     check_struct(&module, "RideOutcome", &out, size_of::<RideOutcome<f32>>());
+    // The comfort-class codes are ComfortClass::ALL's (the WGSL's
+    // N_COMFORT_CLASSES, COMFORT_LO/HI: tests/gpu.rs).
+    assert_eq!(outcome::COMFORT_CLASSES.len(), ComfortClass::ALL.len());
 
     let limits_rows = fields!(GpuLimits; roll, pitch_up, pitch_down, slip_up, slip_down);
     check_struct(&module, "Limits", &limits_rows, size_of::<GpuLimits>());
@@ -287,115 +291,6 @@ fn the_state_outcome_limits_and_kernel_structs_mirror_the_rust_layout() {
             "lift_off"
         ]
     );
-}
-
-/// The text of a WGSL `const NAME ... = VALUE;` line, VALUE trimmed.
-fn wgsl_const_text(source: &str, name: &str) -> String {
-    for line in source.lines() {
-        let Some(rest) = line.strip_prefix("const ") else {
-            continue;
-        };
-        let Some((lhs, rhs)) = rest.split_once('=') else {
-            continue;
-        };
-        let lhs = lhs.split(':').next().unwrap().trim();
-        if lhs == name {
-            return rhs.trim().trim_end_matches(';').trim().to_string();
-        }
-    }
-    panic!("no WGSL constant `{name}` on one line");
-}
-
-/// A scalar WGSL constant (`1u`, `0.48`).
-fn wgsl_scalar(source: &str, name: &str) -> f64 {
-    let t = wgsl_const_text(source, name);
-    t.trim_end_matches('u')
-        .parse()
-        .unwrap_or_else(|_| panic!("{name} = {t}"))
-}
-
-/// A one-line WGSL constant array (`array<f32, 3>(1.4, 1.4, 1.0)`).
-fn wgsl_array(source: &str, name: &str) -> Vec<f64> {
-    let t = wgsl_const_text(source, name);
-    let inner = &t[t.rfind('(').unwrap() + 1..t.rfind(')').unwrap()];
-    inner
-        .split(',')
-        .filter(|s| !s.trim().is_empty())
-        .map(|s| s.trim().parse().unwrap())
-        .collect()
-}
-
-#[test]
-fn wgsl_constants_equal_the_rust_constants() {
-    use setup::*;
-    let src = shaders::ride_source();
-    let exact: &[(&str, f64)] = &[
-        ("N_DOF", N_DOF as f64),
-        ("Q_Z", Q_Z as f64),
-        ("Q_PITCH", Q_PITCH as f64),
-        ("Q_ROLL", Q_ROLL as f64),
-        ("Q_PELVIS", Q_PELVIS as f64),
-        ("Q_SPINE", Q_SPINE as f64),
-        ("Q_CHEST_PITCH", Q_CHEST_PITCH as f64),
-        ("Q_CHEST_ROLL", Q_CHEST_ROLL as f64),
-        ("Q_NECK", Q_NECK as f64),
-        ("Q_HEAD_PITCH", Q_HEAD_PITCH as f64),
-        ("Q_HEAD_ROLL", Q_HEAD_ROLL as f64),
-        ("Q_X", Q_X as f64),
-        ("N_WHEELS", N_WHEELS as f64),
-        ("N_CHANNELS", N_CHANNELS as f64),
-        ("MAX_SECTIONS", MAX_SECTIONS as f64),
-        ("FILTER_STATE", FILTER_STATE as f64),
-        ("MAX_VERTICES", MAX_VERTICES as f64),
-        ("TRACK_LEFT", chairsim::gpu::TRACK_LEFT as f64),
-        ("TRACK_RIGHT", chairsim::gpu::TRACK_RIGHT as f64),
-        ("STATUS_OK", outcome::STATUS_OK as f64),
-        ("STATUS_NONFINITE", outcome::STATUS_NONFINITE as f64),
-        ("STATUS_UNSTABLE", outcome::STATUS_UNSTABLE as f64),
-        ("STATUS_NO_PROFILE", outcome::STATUS_NO_PROFILE as f64),
-        ("N_COMFORT_CLASSES", ComfortClass::ALL.len() as f64),
-        ("PI", std::f64::consts::PI),
-    ];
-    for &(name, rust) in exact {
-        assert_eq!(wgsl_scalar(&src, name), rust, "{name}");
-    }
-    assert_eq!(outcome::COMFORT_CLASSES.len(), ComfortClass::ALL.len());
-    // Constants the device uses in f32: equal to Rust's f64 rounded to f32.
-    let f32_eq = |name: &str, w: f64, r: f64| {
-        assert_eq!(w as f32, r as f32, "{name}: WGSL {w} vs Rust {r}");
-    };
-    let m = Annoyance::SEED_001;
-    let sigma = m.sigma();
-    let y_lo = m.lower_limit.ln().max(-m.b / m.a);
-    let y_hi = ((1.0 - m.b) / m.a).max(y_lo);
-    for (name, rust) in [
-        ("ANNOYANCE_A", m.a),
-        ("ANNOYANCE_B", m.b),
-        ("ANNOYANCE_SIGMA", sigma),
-        ("ANNOYANCE_Y_LO", y_lo),
-        ("ANNOYANCE_Y_HI", y_hi),
-    ] {
-        f32_eq(name, wgsl_scalar(&src, name), rust);
-    }
-    let k = chairsim::comfort::iso2631::HEALTH_SEATED.k;
-    let wk = wgsl_array(&src, "HEALTH_SEATED_K");
-    assert_eq!(wk.len(), 3);
-    for i in 0..3 {
-        f32_eq("HEALTH_SEATED_K", wk[i], k[i]);
-    }
-    let (lo, hi) = (
-        wgsl_array(&src, "COMFORT_LO"),
-        wgsl_array(&src, "COMFORT_HI"),
-    );
-    for (c, class) in ComfortClass::ALL.iter().enumerate() {
-        let (l, h) = class.range();
-        f32_eq("COMFORT_LO", lo[c], l);
-        if c + 1 < ComfortClass::ALL.len() {
-            f32_eq("COMFORT_HI", hi[c], h);
-        } else {
-            assert!(h.is_infinite(), "the last class is open above");
-        }
-    }
 }
 
 // ---------------------------------------------------------------------------

@@ -19,7 +19,7 @@
 //! `crash/` and `ride/` one file per Rust module they mirror, named like it
 //! (`crash/dynamics.wgsl` ↔ `src/model/dynamics.rs`, `ride/setup.wgsl` ↔
 //! `src/ride/setup.rs`, `crash/injury.wgsl` ↔ `src/injury.rs`,
-//! `common/philox.wgsl` ↔ `src/rng.rs`, …).
+//! `common/philox.wgsl` ↔ `src/rng.rs`, …; [`shaders::ShaderFile::twin`]).
 //! Each WGSL function has a same-named Rust twin (`setup` ↔ `Setup::new`,
 //! `contact_force`, `edge_contact`, `face_probe`, `box_depth`, `box_clear`,
 //! `obstacle_contact`, `tether_force`, `joint_torque`, `cholesky_factor`,
@@ -37,8 +37,10 @@
 //! mirror the `#[repr(C)]` Rust types field for field: `tests/gpu.rs` and
 //! `tests/ride_gpu.rs` parse the WGSL with naga and check every name,
 //! offset and size against Rust (names against the `CRASH_PARAMS` /
-//! `CRASH_OUTPUTS` / `RIDE_OUTPUTS` registries too), and the WGSL
-//! constants against their Rust values. `shaders/common/philox.wgsl` is Philox4x32-10
+//! `CRASH_OUTPUTS` / `RIDE_OUTPUTS` registries too). Every `const` of
+//! every WGSL file has its Rust value in [`shaders::ShaderFile::constants`],
+//! and `tests/gpu.rs` finds each and compares: a WGSL constant without a
+//! Rust counterpart fails. `shaders/common/philox.wgsl` is Philox4x32-10
 //! with the cross-backend counter layout of [`crate::rng`], tested on the
 //! device against Random123's known answers; parameters are still sampled
 //! on the CPU.
@@ -120,8 +122,9 @@ pub use kernel::{
 };
 pub use philox::{PhiloxJob, PhiloxKernel, PhiloxResult};
 pub use ride::{
-    GpuLimits, GpuPolyline, GpuRideSetup, GpuWheel, RIDE_TRACKER_WORDS, RideBatch, RideGlobals,
-    RideKernel, RideModel, RideProgress, TRACK_LEFT, TRACK_RIGHT, ride_steps_per_dispatch,
+    GpuLimits, GpuPolyline, GpuRideSetup, GpuWheel, LINE_LEFT, LINE_RIGHT, LINE_TABLE,
+    RIDE_TRACKER_WORDS, RideBatch, RideGlobals, RideKernel, RideModel, RideProgress, TRACK_LEFT,
+    TRACK_RIGHT, ride_steps_per_dispatch,
 };
 
 /// Invocations per workgroup of every kernel (WGSL `WORKGROUP_SIZE`).

@@ -21,6 +21,13 @@ use crate::ride::setup::N_CHANNELS;
 use crate::ride::setup::{N_DOF, N_WHEELS, PointJ, RideSetup, Wheel};
 use crate::ride::{Limits, RideOutcome, RideParams, RideTables, Track, scenario_setup};
 
+/// Where a WGSL `Line` reads its vertices (`Line::source`): the set-up's
+/// left or right built-in track, or the study tables. The Rust twin takes
+/// slices; the codes are the device's.
+pub const LINE_LEFT: u32 = 0;
+pub const LINE_RIGHT: u32 = 1;
+pub const LINE_TABLE: u32 = 2;
+
 /// Track codes of [`GpuWheel::track`] (WGSL `TRACK_LEFT`, `TRACK_RIGHT`).
 pub const TRACK_LEFT: u32 = 0;
 pub const TRACK_RIGHT: u32 = 1;
