@@ -15,8 +15,8 @@
 //!
 //! `simulate::<T>` is the scenario function the engines call: the same
 //! code path for every scenario, a fixed-size state, no allocation in the
-//! step. Its WGSL twin is `shaders/ride*.wgsl` ([`crate::gpu::RideKernel`],
-//! docs/ride.md §8.10): the set-up and limits of [`scenario_setup`] stay on
+//! step. Its WGSL twin is `shaders/ride/` ([`crate::gpu::RideKernel`],
+//! docs/ride.md §8.11): the set-up and limits of [`scenario_setup`] stay on
 //! the host, the step, the weighting, the `Tracker` and `finish` run on
 //! the device.
 
