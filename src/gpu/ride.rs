@@ -17,8 +17,7 @@ use crate::ride::dynamics::RideState;
 use crate::ride::filter::StreamingWeighting;
 use crate::ride::outcome::STATUS_OK;
 use crate::ride::profile::{MAX_VERTICES, Polyline};
-use crate::ride::setup::N_CHANNELS;
-use crate::ride::setup::{N_DOF, N_WHEELS, PointJ, RideSetup, Wheel};
+use crate::ride::setup::{N_CHANNELS, N_DOF, N_WHEELS, PointJ, RideSetup, Wheel};
 use crate::ride::{Limits, RideOutcome, RideParams, RideTables, Track, scenario_setup};
 
 /// Where a WGSL `Line` reads its vertices (`Line::source`): the set-up's
