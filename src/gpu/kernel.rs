@@ -5,7 +5,6 @@
 //! between models is the [`KernelModel`] they implement; the device side of
 //! the protocol is `shaders/common/kernel.wgsl`.
 
-use std::fmt;
 use std::marker::PhantomData;
 use std::mem::size_of;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -137,6 +136,7 @@ pub trait KernelModel: 'static {
 
 /// A model's compiled kernel on one device (`CrashKernel`, `RideKernel`):
 /// `simulate` (parameters → outcomes), in batches of [`Self::batch_size`].
+#[derive(Clone, Debug)]
 pub struct Kernel<M: KernelModel> {
     gpu: Gpu,
     layout: wgpu::BindGroupLayout,
@@ -152,35 +152,6 @@ pub struct Kernel<M: KernelModel> {
     compile_s: f64,
     timing: PassTiming,
     model: PhantomData<fn() -> M>,
-}
-
-impl<M: KernelModel> Clone for Kernel<M> {
-    fn clone(&self) -> Self {
-        Kernel {
-            gpu: self.gpu.clone(),
-            layout: self.layout.clone(),
-            pipelines: self.pipelines.clone(),
-            batch: self.batch,
-            steps_per_dispatch: self.steps_per_dispatch,
-            rolled: self.rolled.clone(),
-            compile_s: self.compile_s,
-            timing: self.timing.clone(),
-            model: PhantomData,
-        }
-    }
-}
-
-impl<M: KernelModel> fmt::Debug for Kernel<M> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct(M::KERNEL)
-            .field("adapter", &self.gpu.info.name)
-            .field("batch", &self.batch)
-            .field("steps_per_dispatch", &self.steps_per_dispatch)
-            .field("rolled", &self.rolled.load(Ordering::Relaxed))
-            .field("compile_s", &self.compile_s)
-            .field("timing", &self.timing)
-            .finish()
-    }
 }
 
 /// Whether batches write timestamps around their compute pass.
