@@ -99,7 +99,12 @@ fn run_one(study: &str, engine: &str, flags: &[&str], into: &mut BTreeMap<String
     let samples = samples_for(study).to_string();
     let status = Command::new(env!("CARGO_BIN_EXE_chairsim"))
         .current_dir(root())
-        .args(["run", &format!("studies/{study}.toml"), "--samples", &samples])
+        .args([
+            "run",
+            &format!("studies/{study}.toml"),
+            "--samples",
+            &samples,
+        ])
         .args(["--threads", "2", "--out"])
         .arg(out.path())
         .args(flags)
