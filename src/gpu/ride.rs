@@ -354,7 +354,7 @@ impl KernelModel for RideModel {
 
     /// The host's share, exactly as the CPU engine does it; then the lanes
     /// longest run first (fewer idle lanes), grouped as
-    /// [`GpuRideSetup::lane_key`] says.
+    /// `GpuRideSetup::lane_key` says.
     fn prepare(params: &[RideParams<f32>], tables: &RideTables<f32>) -> RideBatch {
         let prepared: Vec<(GpuRideSetup, GpuLimits)> = params
             .par_iter()
