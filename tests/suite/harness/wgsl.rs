@@ -1,6 +1,8 @@
 //! naga reflection of the WGSL kernels, to hold their host-shared structs
 //! and constants to the Rust side's (no adapter needed).
 
+use chairsim::gpu::shaders::{RustValue, ShaderFile, module_source};
+
 /// The parsed module, or a panic with naga's message.
 pub fn parse(source: &str) -> naga::Module {
     naga::front::wgsl::parse_str(source).unwrap_or_else(|e| panic!("{}", e.emit_to_string(source)))
@@ -94,73 +96,140 @@ pub fn debug_field_names(text: &str) -> Vec<String> {
     names
 }
 
-/// The one-line `const NAME = VALUE;` and `const NAME: TYPE = VALUE;`
-/// declarations of a WGSL source: (NAME, whether typed, VALUE trimmed).
-fn const_lines(source: &str) -> impl Iterator<Item = (&str, bool, &str)> {
-    source.lines().filter_map(|line| {
-        let rest = line.strip_prefix("const ")?;
-        let (lhs, rhs) = rest.split_once('=')?;
-        let (name, typed) = match lhs.split_once(':') {
-            Some((name, _)) => (name, true),
-            None => (lhs, false),
-        };
-        Some((name.trim(), typed, rhs.trim().trim_end_matches(';').trim()))
-    })
-}
-
-/// The text of a WGSL `const NAME ... = VALUE;` line, VALUE trimmed.
-pub fn const_text(source: &str, name: &str) -> String {
-    const_lines(source)
-        .find(|(n, _, _)| *n == name)
-        .map(|(_, _, value)| value.to_string())
-        .unwrap_or_else(|| panic!("no WGSL constant `{name}` on one line"))
-}
-
-/// A scalar WGSL constant (`1u`, `0.48`).
-pub fn scalar(source: &str, name: &str) -> f64 {
-    let t = const_text(source, name);
-    t.trim_end_matches('u')
-        .parse()
-        .unwrap_or_else(|_| panic!("{name} = {t}"))
-}
-
-/// A one-line WGSL constant array (`array<f32, 3>(1.4, 1.4, 1.0)`).
-pub fn array(source: &str, name: &str) -> Vec<f64> {
-    let t = const_text(source, name);
-    let inner = &t[t.rfind('(').unwrap() + 1..t.rfind(')').unwrap()];
-    inner
-        .split(',')
-        .filter(|s| !s.trim().is_empty())
-        .map(|s| s.trim().parse().unwrap())
+/// The module-scope `const` declarations of a WGSL file, by name (a line
+/// that starts with `const`; comments stripped).
+pub fn declared_constants(source: &str) -> Vec<String> {
+    source
+        .lines()
+        .filter_map(|line| {
+            let code = line.split("//").next().unwrap();
+            let rest = code.strip_prefix("const ")?;
+            Some(
+                rest.trim_start()
+                    .chars()
+                    .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                    .collect(),
+            )
+        })
         .collect()
 }
 
-/// A WGSL constant's value as f64: abstract ones (folded away by naga)
-/// from their literal in `sources`; typed ones from naga's IR of `module`.
-pub fn constant(module: &naga::Module, sources: &[String], name: &str) -> f64 {
-    let literal = sources
-        .iter()
-        .flat_map(|s| const_lines(s))
-        .filter(|(n, typed, _)| !typed && *n == name)
-        .find_map(|(_, _, value)| value.parse::<f64>().ok());
-    if let Some(v) = literal {
-        return v;
-    }
+/// A WGSL constant's value.
+#[derive(Debug)]
+pub enum WgslValue {
+    Int(i64),
+    F32(f32),
+    /// An abstract constant (a literal or a constant expression), which
+    /// naga folds in f64 and leaves out of the module: read back through a
+    /// typed f64 constant.
+    Abstract(f64),
+    F32s(Vec<f32>),
+}
+
+/// The value of every `const` declared in `files` (one kernel): typed ones
+/// from naga's IR, abstract ones (which naga drops) through an f64 constant
+/// appended to the source for each.
+pub fn wgsl_constants(files: &[ShaderFile]) -> std::collections::BTreeMap<String, WgslValue> {
+    use naga::{Expression, Literal};
+    let source = module_source(files);
+    let module = parse(&source);
+    let scalar = |e: &Expression| -> Option<WgslValue> {
+        Some(match *e {
+            Expression::Literal(Literal::U32(v)) => WgslValue::Int(v.into()),
+            Expression::Literal(Literal::I32(v)) => WgslValue::Int(v.into()),
+            Expression::Literal(Literal::F32(v)) => WgslValue::F32(v),
+            _ => return None,
+        })
+    };
+    let mut values = std::collections::BTreeMap::new();
     for (_, c) in module.constants.iter() {
-        if c.name.as_deref() != Some(name) {
+        let name = c.name.clone().expect("named constants");
+        let init = &module.global_expressions[c.init];
+        let value = match init {
+            Expression::Compose { components, .. } => WgslValue::F32s(
+                components
+                    .iter()
+                    .map(|&h| match scalar(&module.global_expressions[h]) {
+                        Some(WgslValue::F32(v)) => v,
+                        other => panic!("{name}: element {other:?}"),
+                    })
+                    .collect(),
+            ),
+            e => scalar(e).unwrap_or_else(|| panic!("{name}: unexpected initialiser {e:?}")),
+        };
+        values.insert(name, value);
+    }
+    let declared: Vec<String> = files
+        .iter()
+        .flat_map(|f| declared_constants(f.source))
+        .collect();
+    for name in values.keys() {
+        assert!(
+            declared.contains(name),
+            "WGSL constant `{name}` not declared at the start of a line"
+        );
+    }
+    let mut probe = source.clone();
+    for name in declared.iter().filter(|n| !values.contains_key(*n)) {
+        probe.push_str(&format!("const VALUE_OF_{name}: f64 = {name};\n"));
+    }
+    let probe_module = parse(&probe);
+    for (_, c) in probe_module.constants.iter() {
+        let Some(name) = c.name.as_deref().and_then(|n| n.strip_prefix("VALUE_OF_")) else {
             continue;
-        }
-        return match &module.global_expressions[c.init] {
-            naga::Expression::Literal(l) => match *l {
-                naga::Literal::F32(v) => v as f64,
-                naga::Literal::U32(v) => v as f64,
-                naga::Literal::I32(v) => v as f64,
-                naga::Literal::F64(v) | naga::Literal::AbstractFloat(v) => v,
-                naga::Literal::AbstractInt(v) => v as f64,
-                ref other => panic!("{name}: unexpected literal {other:?}"),
-            },
-            other => panic!("{name}: not a literal: {other:?}"),
+        };
+        match probe_module.global_expressions[c.init] {
+            Expression::Literal(Literal::F64(v)) => {
+                values.insert(name.into(), WgslValue::Abstract(v))
+            }
+            ref e => panic!("{name}: unexpected value {e:?}"),
         };
     }
-    panic!("no WGSL constant `{name}`");
+    values
+}
+
+/// Whether a WGSL value equals its Rust counterpart, as [`RustValue`] says.
+pub fn equal(wgsl: &WgslValue, rust: &RustValue) -> bool {
+    match (wgsl, rust) {
+        (WgslValue::Int(w), RustValue::Int(r)) => w == r,
+        (WgslValue::Abstract(w), RustValue::Int(r)) => *w == *r as f64,
+        (WgslValue::Abstract(w), RustValue::Float(r)) => w == r,
+        (WgslValue::F32(w), RustValue::Float(r) | RustValue::F32(r)) => *w == *r as f32,
+        (WgslValue::Abstract(w), RustValue::F32(r)) => *w as f32 == *r as f32,
+        (WgslValue::F32s(w), RustValue::F32s(r)) => {
+            w.len() == r.len() && w.iter().zip(r).all(|(w, r)| *w == *r as f32)
+        }
+        _ => false,
+    }
+}
+
+/// What is wrong with the constants of a kernel's files: a `const` without
+/// a Rust counterpart in its file's table (`ShaderFile::constants`), a
+/// counterpart of no `const`, or a value that differs.
+pub fn constant_mismatches(files: &[ShaderFile]) -> Vec<String> {
+    let values = wgsl_constants(files);
+    let mut wrong = Vec::new();
+    for f in files {
+        let declared = declared_constants(f.source);
+        let table = (f.constants)();
+        for name in &declared {
+            if !table.iter().any(|(n, _)| n == name) {
+                wrong.push(format!(
+                    "shaders/{}: `{name}` has no Rust counterpart",
+                    f.name
+                ));
+            }
+        }
+        for (name, rust) in &table {
+            if !declared.iter().any(|n| n == name) {
+                wrong.push(format!("shaders/{}: declares no `{name}`", f.name));
+            } else if !equal(&values[*name], rust) {
+                wrong.push(format!(
+                    "shaders/{}: {name} = {:?} in WGSL, {rust:?} in Rust",
+                    f.name, values[*name]
+                ));
+            }
+        }
+    }
+    wrong
 }
