@@ -1,4 +1,4 @@
-//! Command-line interface (MODEL.md §5): argument definitions and the four
+//! Command-line interface (docs/brief.md §5): argument definitions and the four
 //! subcommands. Everything the commands compute lives in the library; this
 //! module only turns arguments into library calls and results into text.
 //!
@@ -68,7 +68,7 @@ pub enum Command {
     /// where the adapter has them), with warnings when a measurement looks
     /// unreliable or the adapter is a CPU. Writes no files.
     Bench(BenchArgs),
-    /// Ride comfort (ISO 2631-1, seed 001): weigh a signal CSV, annoyance rates.
+    /// Ride comfort (ISO 2631-1, Luo et al.): weigh a signal CSV, annoyance rates.
     Comfort(crate::cli_comfort::ComfortArgs),
     /// Global sensitivity analysis: sample designs, analyse any model's outputs.
     Sa(crate::cli_sa::SaArgs),
@@ -133,7 +133,7 @@ impl From<PrecisionArg> for Precision {
 pub enum ModelArg {
     /// The crash model.
     Crash,
-    /// The ride model (seed 001, `model = "ride"` in studies).
+    /// The ride model (after Luo et al., `model = "ride"` in studies).
     Ride,
 }
 

@@ -1,5 +1,5 @@
 //! The `comfort` subcommand: ISO 2631-1 evaluation of a signal file and the
-//! annoyance rate of seed 001 §3.2. The numerics live in
+//! annoyance rate of Luo et al. §3.2. The numerics live in
 //! [`chairsim::comfort`]; this module turns arguments and CSV files into
 //! calls and results into JSON on stdout.
 
@@ -27,14 +27,14 @@ pub struct ComfortArgs {
 
 #[derive(Debug, Subcommand)]
 pub enum ComfortCommand {
-    /// Annoyance rate (seed 001 §3.2) of each weighted RMS acceleration, as JSON.
+    /// Annoyance rate (Luo et al. §3.2) of each weighted RMS acceleration, as JSON.
     Annoyance(AnnoyanceArgs),
     /// ISO 2631-1 weighted RMS, VDV and MTVV of each column of a signal CSV, as JSON.
     Weigh(WeighArgs),
     /// ISO 2631-1 total value a_v of an x/y/z signal (each axis weighted as the
-    /// site requires), its comfort class (seed 001 Table 1) and annoyance rate.
+    /// site requires), its comfort class (Luo et al. Table 1) and annoyance rate.
     Total(TotalArgs),
-    /// The static stability limits (seed 001 §2, corrected) of a ride study's
+    /// The static stability limits (Luo et al. §2, corrected) of a ride study's
     /// nominal chair and occupant, as JSON.
     Limits(LimitsArgs),
 }
@@ -42,7 +42,7 @@ pub enum ComfortCommand {
 /// Which direction factors and weightings a total value uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Site {
-    /// Health, seated (ISO 2631-1 §7.2): Wd, Wd, Wk, k = 1.4, 1.4, 1 (what seed 001 applies to chest and head).
+    /// Health, seated (ISO 2631-1 §7.2): Wd, Wd, Wk, k = 1.4, 1.4, 1 (what Luo et al. apply to chest and head).
     Health,
     /// Comfort, seat surface (§8.2): Wd, Wd, Wk, k = 1, 1, 1.
     Seat,
@@ -102,7 +102,7 @@ pub struct LimitsArgs {
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Coefficients {
-    /// a = 0.48, b = 0.56 as seed 001 prints them (reproduces its Tables 4–5).
+    /// a = 0.48, b = 0.56 as Luo et al. print them (reproduces their Tables 4–5).
     Printed,
     /// a, b unrounded from v(0.315) = 0, v(2.5) = 1.
     Exact,
@@ -160,7 +160,7 @@ fn annoyance_json(args: &AnnoyanceArgs) -> Result<Value> {
             "command line",
             "--delta",
             format!(
-                "must be a positive number (seed 001: 0.2 to 0.5, default 0.3), found {}",
+                "must be a positive number (Luo et al.: 0.2 to 0.5, default 0.3), found {}",
                 args.delta
             ),
         )
@@ -169,7 +169,7 @@ fn annoyance_json(args: &AnnoyanceArgs) -> Result<Value> {
     let model = match args.coefficients {
         Coefficients::Printed => Annoyance {
             delta: args.delta,
-            ..Annoyance::SEED_001
+            ..Annoyance::LUO_2023
         },
         Coefficients::Exact => {
             Annoyance::from_limits(PERCEPTIBLE_LIMIT, TOLERANCE_LIMIT, args.delta)
@@ -413,9 +413,9 @@ fn total_json(args: &TotalArgs) -> Result<Value> {
         "samples": signal.samples,
         "axes": axes,
         "total_value": a_v,
-        // Seed 001 Table 1; where two ranges overlap both classes are listed.
+        // Luo et al. Table 1; where two ranges overlap both classes are listed.
         "comfort_classes": classes,
-        "annoyance_percent": 100.0 * Annoyance::SEED_001.rate(a_v),
+        "annoyance_percent": 100.0 * Annoyance::LUO_2023.rate(a_v),
         "units": { "weighted_rms": "m/s2", "vdv": "m/s1.75", "mtvv": "m/s2", "total_value": "m/s2" },
     }))
 }
@@ -459,6 +459,6 @@ fn limits_json(args: &LimitsArgs) -> Result<Value> {
             "slip_up": deg(lim.slip_up),
             "slip_down": deg(lim.slip_down),
         },
-        "formulas": "docs/ride.md §5 (seed 001 §2 re-derived; corrections beside the printed forms)",
+        "formulas": "docs/ride.md §5 (Luo et al. §2 re-derived; corrections beside the printed forms)",
     }))
 }

@@ -1261,7 +1261,7 @@ mod tests {
 
     #[test]
     fn mass_outside_a_range() {
-        // MODEL.md's examples on their parameters' valid ranges.
+        // docs/brief.md §4's examples on their parameters' valid ranges.
         let n = Distribution::Normal {
             mean: 78.0,
             sd: 12.0,

@@ -101,7 +101,7 @@ macro_rules! crash_params {
 
 crash_params! {
     occupant_model: Kind::Choice(OCCUPANT_MODELS), "choice", 0, [0, 1], [0, 1],
-        "Occupant idealisation: \"articulated\" (pelvis+thighs, torso, head, shanks+feet) or \"rigid\" (seed 000's single rigid body).";
+        "Occupant idealisation: \"articulated\" (pelvis+thighs, torso, head, shanks+feet) or \"rigid\" (Matsika et al.'s single rigid body).";
     occupant_mass_kg: Kind::Real, "kg", 78, [30, 200], [50, 115],
         "Occupant mass; split into segments by de Leva (1996) fractions. Hybrid III 50th male 78.2 kg.";
     occupant_stature_m: Kind::Real, "m", 1.75, [1.2, 2.2], [1.50, 1.95],
@@ -123,11 +123,11 @@ crash_params! {
     rear_brakes: Kind::Bool, "bool", 1, [0, 1], [0, 1],
         "Rear wheel brakes (parking locks) applied.";
     recline_deg: Kind::Real, "deg", 10, [0, 60], [0, 45],
-        "Backrest recline beyond perpendicular to the seat (seed 000 β1).";
+        "Backrest recline beyond perpendicular to the seat (Matsika et al. β1).";
     tilt_deg: Kind::Real, "deg", 0, [0, 50], [0, 45],
-        "Seat and backrest rotated rearward in space about the seat centre (seed 000 β2).";
+        "Seat and backrest rotated rearward in space about the seat centre (Matsika et al. β2).";
     footrest_angle_deg: Kind::Real, "deg", 15, [0, 75], [0, 60],
-        "Footrest plate inclination to the horizontal, front edge up (seed 000 β3).";
+        "Footrest plate inclination to the horizontal, front edge up (Matsika et al. β3).";
     legrest_angle_deg: Kind::Real, "deg", 20, [0, 80], [0, 70],
         "Shank angle forward of the seat normal (from vertical when untilted).";
     feet_on_footrest: Kind::Bool, "bool", 1, [0, 1], [0, 1],

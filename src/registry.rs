@@ -33,7 +33,7 @@ pub struct ParamSpec {
     /// study is rejected.
     pub min: f64,
     pub max: f64,
-    /// The range a study would normally sample (from MODEL.md and the sources
+    /// The range a study would normally sample (from docs/brief.md and the sources
     /// cited in docs/model.md).
     pub typical_min: f64,
     pub typical_max: f64,

@@ -589,7 +589,7 @@ fn probability_section(h: &mut String, s: &Value) -> Result<()> {
     }
     for (key, what) in [
         ("contact_part_counts", "First contact by part"),
-        ("comfort_class_counts", "Comfort class (seed 001 Table 1)"),
+        ("comfort_class_counts", "Comfort class (Luo et al. Table 1)"),
     ] {
         let Some(c) = s
             .pointer(&format!("/summary/{key}"))

@@ -406,7 +406,7 @@ fn dist_keys(dist: &str) -> &'static [&'static str] {
 }
 
 /// A `[vary]` entry, `{ dist = "...", <that distribution's keys> }` (the
-/// grammar of MODEL.md §4), as a validated [`Distribution`], for any factor
+/// grammar of docs/brief.md §4), as a validated [`Distribution`], for any factor
 /// name: what space files ([`Space`]) and the `varied` list of a run's
 /// summary.json are read with. A choice takes any labels (a
 /// non-empty string without commas or quotes) and optional weights.

@@ -1,11 +1,11 @@
 //! Study files: TOML → raw serde structs → validated [`Study`].
 //!
-//! A study file has three sections (MODEL.md §4) and an optional fourth:
+//! A study file has three sections (docs/brief.md §4) and an optional fourth:
 //!
 //! ```toml
 //! [study]
 //! name = "rail-reference"   # default: the file stem
-//! model = "crash"           # default "crash"; or "ride" (MODEL.md §3, seed 001)
+//! model = "crash"           # default "crash"; or "ride" (docs/brief.md §3, after Luo et al.)
 //! samples = 10000           # default 1000
 //! sampler = "sobol"         # random | lhs | sobol (default random) | saltelli | morris
 //! seed = 42                 # default 0
@@ -1883,7 +1883,7 @@ mod tests {
         assert!(m.contains("both"), "{m}");
     }
 
-    /// MODEL.md §4's examples of the unbounded distributions.
+    /// docs/brief.md §4's examples of the unbounded distributions.
     const MODEL_MD_UNBOUNDED: &str = r#"
         [vary]
         occupant_mass_kg = { dist = "normal", mean = 78, sd = 12 }

@@ -1,10 +1,10 @@
 // Twin of src/comfort/annoyance.rs, the part RideOutcome's reduction
 // (src/ride/mod.rs `finish`) calls: the annoyance rate (`Annoyance::rate`
-// for Annoyance::SEED_001) and the standard normal density it needs; the
+// for Annoyance::LUO_2023) and the standard normal density it needs; the
 // upper tail is normal_sf (shaders/common/dist.wgsl). The Rust twin runs in
 // f64, this in f32: they agree to f32 rounding.
 
-// Annoyance::SEED_001: a = 0.48, b = 0.56, δ = 0.3, u_min = 0.315 m/s²,
+// Annoyance::LUO_2023: a = 0.48, b = 0.56, δ = 0.3, u_min = 0.315 m/s²,
 // and what Annoyance::rate derives from them (host f64, rounded once):
 // σ = (ln(1 + δ²))^½, y_lo = max(ln u_min, −b/a), y_hi = max((1 − b)/a, y_lo).
 const ANNOYANCE_A = 0.48;

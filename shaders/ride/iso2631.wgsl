@@ -1,6 +1,6 @@
 // Twin of src/comfort/iso2631.rs, the part RideOutcome's reduction
 // (src/ride/mod.rs `finish`) calls: the ISO 2631-1 total value
-// (`total_value`) and seed 001's comfort classes (`comfort_class`,
+// (`total_value`) and Luo et al.'s comfort classes (`comfort_class`,
 // `ComfortClass::contains`). The Rust twins run in f64 on the f32 run's
 // sums; these run in f32, so they agree to f32 rounding (and a class can
 // flip where a_v sits on a class boundary to within it).

@@ -1,8 +1,8 @@
-//! The annoyance rate of seed 001 §3.2 (Luo et al. 2023): the expected
+//! The annoyance rate of Luo et al. (2023) §3.2: the expected
 //! fuzzy membership of "annoyed" for people whose perceived vibration
 //! magnitude u is lognormally scattered about the weighted RMS a_w.
 //!
-//! Seed 001 writes
+//! Luo et al. write
 //!
 //! `A(a_w) = ∫_{u_min}^{∞} f(u | a_w) v(u) du`
 //!
@@ -33,21 +33,21 @@ pub struct Annoyance {
     /// Membership intercept b.
     pub b: f64,
     /// Coefficient of variation δ of the perceived magnitude (0.2–0.5 in
-    /// the literature seed 001 cites).
+    /// the literature Luo et al. cite).
     pub delta: f64,
     /// Lower integration limit u_min, m/s² (the perceptible limit).
     pub lower_limit: f64,
 }
 
-/// Seed 001's perceptible limit r1, m/s².
+/// Luo et al.'s perceptible limit r1, m/s².
 pub const PERCEPTIBLE_LIMIT: f64 = 0.315;
-/// Seed 001's tolerance limit r2, m/s².
+/// Luo et al.'s tolerance limit r2, m/s².
 pub const TOLERANCE_LIMIT: f64 = 2.5;
 
 impl Annoyance {
-    /// Seed 001 as printed: a = 0.48, b = 0.56, δ = 0.3, u_min = 0.315 m/s².
+    /// Luo et al. as printed: a = 0.48, b = 0.56, δ = 0.3, u_min = 0.315 m/s².
     /// Reproduces its Tables 4 and 5.
-    pub const SEED_001: Annoyance = Annoyance {
+    pub const LUO_2023: Annoyance = Annoyance {
         a: 0.48,
         b: 0.56,
         delta: 0.3,
@@ -126,7 +126,7 @@ mod tests {
 
     #[test]
     fn rate_is_a_probability_increasing_with_a_w() {
-        let m = Annoyance::SEED_001;
+        let m = Annoyance::LUO_2023;
         let mut last = 0.0;
         for i in 1..400 {
             let r = m.rate(i as f64 * 0.025);

@@ -1,6 +1,6 @@
 //! ISO 2631-1 evaluation of a weighted acceleration signal: weighted RMS,
 //! running RMS and MTVV, VDV, the total value a_v with direction factors,
-//! and the comfort class of seed 001 Table 1.
+//! and the comfort class of Luo et al. Table 1.
 //!
 //! Every function works on any uniformly sampled signal in m/s²; the
 //! frequency weighting itself is in [`super::weighting`].
@@ -118,7 +118,7 @@ pub struct AxisFactors {
 }
 
 /// Health, seated (ISO 2631-1 §7.2): x and y Wd with k = 1.4, z Wk with
-/// k = 1.0. These are the "seated direction factors" seed 001 §3.1 applies
+/// k = 1.0. These are the "seated direction factors" Luo et al. §3.1 applies
 /// to chest and head.
 pub const HEALTH_SEATED: AxisFactors = AxisFactors {
     k: [1.4, 1.4, 1.0],
@@ -163,7 +163,7 @@ impl ComfortSite {
     }
 }
 
-/// Total value of weighted RMS accelerations (ISO 2631-1 §7.2, §8.2; seed 001
+/// Total value of weighted RMS accelerations (ISO 2631-1 §7.2, §8.2; Luo et al.
 /// §3.1): `a_v = (k_x² a_wx² + k_y² a_wy² + k_z² a_wz²)^{1/2}`.
 pub fn total_value(a_w: [f64; 3], factors: &AxisFactors) -> f64 {
     a_w.iter()
@@ -173,7 +173,7 @@ pub fn total_value(a_w: [f64; 3], factors: &AxisFactors) -> f64 {
         .sqrt()
 }
 
-/// The comfort classes of seed 001 Table 1 (ISO 2631-1 Annex C.2.3). The
+/// The comfort classes of Luo et al. Table 1 (ISO 2631-1 Annex C.2.3). The
 /// ranges overlap: a_v between 0.5 and 0.63 m/s² is both "a little" and
 /// "fairly" uncomfortable, and so on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -228,7 +228,7 @@ impl ComfortClass {
         }
     }
 
-    /// Seed 001's wheelchair ride comfort C.
+    /// Luo et al.'s wheelchair ride comfort C.
     pub fn ride_comfort(self) -> f64 {
         match self {
             ComfortClass::NotUncomfortable => 1.0,

@@ -1,13 +1,13 @@
 //! Ride comfort and stability of the wheelchair–occupant system on uneven
-//! pavement (seed 001, Luo et al. 2023; MODEL.md §3), as functions usable on
+//! pavement (Luo et al. 2023; docs/brief.md §3), as functions usable on
 //! any signal or geometry:
 //!
 //! * [`weighting`]: the ISO 2631-1 frequency weightings Wk, Wd, Wc, We, Wj,
 //!   Wf, analog and digital;
 //! * [`iso2631`]: weighted RMS, running RMS and MTVV, VDV, total value a_v,
-//!   the comfort class of seed 001 Table 1;
-//! * [`annoyance`]: the annoyance rate of seed 001 §3.2;
-//! * [`stability`]: roll, pitch and slip limits of seed 001 §2.
+//!   the comfort class of Luo et al. Table 1;
+//! * [`annoyance`]: the annoyance rate of Luo et al. §3.2;
+//! * [`stability`]: roll, pitch and slip limits of Luo et al. §2.
 //!
 //! The derivations, the checks against the standard's tables and the seed's
 //! Tables 4–5, and the corrections to the seed's printed formulas are in

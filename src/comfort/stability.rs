@@ -1,4 +1,4 @@
-//! Static stability limits of the wheelchair–occupant system (seed 001 §2):
+//! Static stability limits of the wheelchair–occupant system (Luo et al. §2):
 //! the roll limit α1 with suspension and tyre compliance, the pitch (tip)
 //! limits uphill and downhill, and the slip angles uphill and downhill.
 //!
@@ -28,7 +28,7 @@
 //! Angles are in radians; lengths in m; weights (G = m g) in N; stiffnesses
 //! in N/m (linear) and N·m/rad (angular).
 
-/// The longitudinal geometry for the pitch and slip limits (seed 001 Fig. 1D–E).
+/// The longitudinal geometry for the pitch and slip limits (Luo et al. Fig. 1D–E).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PitchGeometry {
     /// a: horizontal distance from the combined CG to the rear axle, m.
@@ -55,8 +55,8 @@ pub fn uphill_pitch_limit(g: &PitchGeometry) -> f64 {
 
 /// Forward tipping limit facing downhill, about the front contact:
 /// `F_rear L = G ((L − a) cos β − h sin β) ≥ 0` ⇒ tan β ≤ (L − a)/h.
-/// (Seed 001 says "the same as uphill": only for a = L/2.) This is
-/// MODEL.md's `tip_threshold_g` statics on a slope.
+/// (Luo et al. say "the same as uphill": only for a = L/2.) This is
+/// docs/brief.md's `tip_threshold_g` statics on a slope.
 pub fn downhill_pitch_limit(g: &PitchGeometry) -> f64 {
     g.cg_to_front_axle_m().atan2(g.cg_height_m)
 }
@@ -64,9 +64,9 @@ pub fn downhill_pitch_limit(g: &PitchGeometry) -> f64 {
 /// Which wheels drive.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DriveAxle {
-    /// Rear wheels drive, front castors roll (the case seed 001 prints).
+    /// Rear wheels drive, front castors roll (the case Luo et al. print).
     Rear,
-    /// Front wheels drive, rear wheels roll (seed 001's prototype).
+    /// Front wheels drive, rear wheels roll (Luo et al.'s prototype).
     Front,
     /// Every wheel drives.
     All,
@@ -81,7 +81,7 @@ pub enum DriveAxle {
 /// rolling resistance: `μ N_driven ≥ f N_free + G sin β`, so
 ///
 /// * rear drive: `tan β ≤ (μ (L − a) − f a) / (L − (μ + f) h)`
-///   — with μ = f = μ1 exactly seed 001's `(2μ1 a − μ1 L)/(2hμ1 − L)`;
+///   — with μ = f = μ1 exactly Luo et al.'s `(2μ1 a − μ1 L)/(2hμ1 − L)`;
 /// * front drive: `tan β ≤ (μ a − f (L − a)) / (L + (μ + f) h)`;
 /// * all-wheel drive: `tan β ≤ μ`.
 ///
@@ -110,7 +110,7 @@ pub fn uphill_slip_angle(g: &PitchGeometry, drive: DriveAxle, mu: f64, rolling: 
 ///
 /// `tan β2 ≤ (μ1 a + μ2 (L − a)) / (L − (μ1 − μ2) h)`.
 ///
-/// `mu_front` (seed 001's μ1) is the front wheels' retarding coefficient
+/// `mu_front` (Luo et al.'s μ1) is the front wheels' retarding coefficient
 /// (rolling resistance of free castors), `mu_rear` (μ2) the rear wheels'
 /// (static friction when braked). Checks: μ1 = μ2 = μ gives tan β = μ (the
 /// printed formula gives 0); h = 0 gives the static-load-weighted mean
@@ -136,19 +136,19 @@ fn slope_angle(num: f64, den: f64) -> f64 {
     }
 }
 
-/// Roll stiffness of an independent suspension from its springs (seed 001
+/// Roll stiffness of an independent suspension from its springs (Luo et al.
 /// Fig. 1C): a spring of stiffness `k_s` (N/m) at lateral distance `m` from
 /// the chair's plane of symmetry acts at the wheel, at distance `n`, as a
 /// wheel rate `k_s (m/n)²`; a body roll dΦ deflects each side's wheel rate
 /// by ±(B/2) dΦ, so `K_r = 2 k_s (m/n)² (B/2)² = ½ k_s (B m/n)²` (N·m/rad).
-/// Seed 001 prints `k_s (B m/n)²`: it applies its two-sided rate
+/// Luo et al. print `k_s (B m/n)²`: they apply their two-sided rate
 /// `2 k_s (m/n)²` at each side, counting the springs twice. With n = B/2
 /// this is `2 k_s m²`, the direct count (each spring deflects m dΦ).
 pub fn suspension_roll_stiffness(k_s: f64, m: f64, n: f64, track_m: f64) -> f64 {
     0.5 * k_s * (track_m * m / n).powi(2)
 }
 
-/// The transverse (roll) model of seed 001 §2.1, Fig. 1A: sprung mass on a
+/// The transverse (roll) model of Luo et al. §2.1, Fig. 1A: sprung mass on a
 /// suspension of roll stiffness K_r about a roll centre, unsprung mass on
 /// tyres of vertical stiffness k_t per side, on a side slope of angle α.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -258,7 +258,7 @@ impl RollModel {
         })
     }
 
-    /// The residual of seed 001's final roll-limit equation with h1 in the
+    /// The residual of Luo et al.'s final roll-limit equation with h1 in the
     /// suspension term (corrected), divided by k_t B so rigid tyres work:
     ///
     /// `R(α) = (G cos²α/(k_t B) + sin α) M(α) − ½ B G cos α`,

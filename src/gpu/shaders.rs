@@ -313,9 +313,9 @@ pub const RIDE_ISO2631: ShaderFile =
 
 pub const RIDE_ANNOYANCE: ShaderFile =
     shader_file!("ride/annoyance.wgsl", "src/comfort/annoyance.rs", || {
-        // Annoyance::SEED_001 and what Annoyance::rate derives from it, in
+        // Annoyance::LUO_2023 and what Annoyance::rate derives from it, in
         // f64 on the host; the device rounds them to f32.
-        let m = crate::comfort::Annoyance::SEED_001;
+        let m = crate::comfort::Annoyance::LUO_2023;
         let y_lo = m.lower_limit.ln().max(-m.b / m.a);
         let y_hi = ((1.0 - m.b) / m.a).max(y_lo);
         vec![

@@ -7,7 +7,7 @@
 //! M(q) = Σ m Jᵀ J + Σ I eeᵀ is assembled from the CG Jacobians each step and
 //! solved by Cholesky; velocity-product terms enter as −Σ m Jᵀ c with c the
 //! centripetal acceleration of each CG. In `rigid` mode the four angles are
-//! one coordinate (seed 000's single rigid occupant): the system is folded to
+//! one coordinate (Matsika et al.'s single rigid occupant): the system is folded to
 //! 3×3 by summing the angle rows and columns, i.e. Tᵀ M T with T mapping the
 //! one angle onto the four.
 //!
@@ -1098,7 +1098,7 @@ fn accelerations_at<T: Lane>(
         dt,
         &mut f,
     );
-    // The plate's front edge against the sole: the pivot of seed 000 eq. 11.
+    // The plate's front edge against the sole: the pivot of Matsika et al. eq. 11.
     let he = edge_contact(
         &chair,
         s.plate_edge,

@@ -405,7 +405,7 @@ impl<T: Real> Setup<T> {
         let ball = heel + sole_t.scale(f(0.8) * foot_len);
         let toe = heel + sole_t.scale(foot_len);
         // The plate runs from just behind the heel to 70 % of the foot: the
-        // toes overhang its front edge, where seed 000 eq. 11's rotation acts.
+        // toes overhang its front edge, where Matsika et al. eq. 11's rotation acts.
         let plate_rear = heel - sole_t.scale(f(0.03));
         let plate_front = heel + sole_t.scale(f(0.70) * foot_len);
         let back_top = seat_rear + back_dir0.scale(p.backrest_height_m);

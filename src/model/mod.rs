@@ -1,4 +1,4 @@
-//! The crash model (MODEL.md §2): bodies, contacts, restraints, pulse and the
+//! The crash model (docs/brief.md §2): bodies, contacts, restraints, pulse and the
 //! fixed-step integrator. Derivation in `docs/model.md`.
 
 pub mod dynamics;

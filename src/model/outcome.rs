@@ -1,5 +1,5 @@
 //! Per-scenario outputs of the crash model: the registry of names (the public
-//! interface, MODEL.md §2) and the `#[repr(C)]` outcome struct the engines
+//! interface, docs/brief.md §2) and the `#[repr(C)]` outcome struct the engines
 //! write and the WGSL kernel mirrors.
 
 use crate::real::Real;

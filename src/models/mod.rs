@@ -36,9 +36,9 @@ pub const MAX_SCENARIO_STEPS: f64 = 2e7;
 /// Which model a study runs: the run-time tag of a [`Model`] type.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ModelKind {
-    /// The crash model (MODEL.md §2): [`Crash`].
+    /// The crash model (docs/brief.md §2): [`Crash`].
     Crash,
-    /// The ride model (MODEL.md §3, seed 001): [`Ride`].
+    /// The ride model (docs/brief.md §3, after Luo et al.): [`Ride`].
     Ride,
 }
 
@@ -326,13 +326,13 @@ pub trait Model: Sized + Send + Sync + 'static {
     }
 }
 
-/// The crash model (MODEL.md §2): [`CrashParams`], [`Tables`],
+/// The crash model (docs/brief.md §2): [`CrashParams`], [`Tables`],
 /// [`CRASH_OUTPUTS`], [`model::simulate`] and [`model::simulate_batch`],
 /// [`CrashKernel`].
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Crash;
 
-/// The ride model (MODEL.md §3, seed 001): [`RideParams`], [`RideTables`],
+/// The ride model (docs/brief.md §3, after Luo et al.): [`RideParams`], [`RideTables`],
 /// [`RIDE_OUTPUTS`], [`ride::simulate`], [`RideKernel`].
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Ride;

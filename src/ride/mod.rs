@@ -1,4 +1,4 @@
-//! The ride model (MODEL.md §3, seed 001): a wheelchair and its seated
+//! The ride model (docs/brief.md §3, after Luo et al.): a wheelchair and its seated
 //! occupant driven at constant speed over a road profile; ISO 2631-1
 //! weighted chest and head accelerations, comfort, annoyance and the static
 //! stability limits with the margins the run left. Derivation, parameter
@@ -6,9 +6,9 @@
 //!
 //! * [`params`]: the parameter registry ([`RIDE_PARAMS`], [`RideParams`]);
 //! * [`outcome`]: the output registry ([`RIDE_OUTPUTS`], [`RideOutcome`]);
-//! * [`profile`]: built-in roads (seed 001's ditch and step) and the exact
+//! * [`profile`]: built-in roads (Luo et al.'s ditch and step) and the exact
 //!   wheel-radius envelope;
-//! * [`setup`]: lumped occupant from seed 001 Table 3, Jacobians, mass and
+//! * [`setup`]: lumped occupant from Luo et al. Table 3, Jacobians, mass and
 //!   geometric stiffness matrices, static equilibrium;
 //! * [`dynamics`]: forces, the semi-implicit Euler step, in-step weighting;
 //! * [`filter`]: the ISO 2631-1 weightings as streaming biquads.
@@ -184,7 +184,7 @@ pub const RIDE_TRACE_COLUMNS: &[&str] = &[
     "energy_j",
 ];
 
-/// The static stability limits of the scenario's chair (seed 001 §2, as
+/// The static stability limits of the scenario's chair (Luo et al. §2, as
 /// corrected in src/comfort/stability.rs), radians.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Limits {
@@ -443,7 +443,7 @@ fn finish<T: Real>(
     let chest_av = total_value([aw[0], aw[1], aw[2]], &HEALTH_SEATED);
     let head_av = total_value([aw[3], aw[4], aw[5]], &HEALTH_SEATED);
     let class = comfort_class(chest_av.max(head_av)).map_or(0, comfort_code);
-    let annoy = |a: f64| 100.0 * Annoyance::SEED_001.rate(a);
+    let annoy = |a: f64| 100.0 * Annoyance::LUO_2023.rate(a);
     let deg = 180.0 / std::f64::consts::PI;
     let up = (-tr.pitch_min.f64()).max(0.0);
     let down = tr.pitch_max.f64().max(0.0);

@@ -1,4 +1,4 @@
-//! Per-scenario outputs of the ride model (MODEL.md §3): the registry of
+//! Per-scenario outputs of the ride model (docs/brief.md §3): the registry of
 //! names and the `#[repr(C)]` outcome struct, built like the crash model's
 //! [`crate::model::outcome`] out of the shared [`OutputSpec`] and
 //! [`OutputKind`] ([`crate::registry`]).
@@ -8,7 +8,7 @@ use crate::real::Real;
 use crate::registry::{Headline, OutputKind, OutputSpec};
 
 /// Labels of `comfort_class`, in code order: [`ComfortClass::ALL`]'s labels
-/// (seed 001 Table 1, least severe first).
+/// (Luo et al. Table 1, least severe first).
 pub const COMFORT_CLASSES: &[&str] = &[
     "not_uncomfortable",
     "a_little_uncomfortable",
@@ -75,15 +75,15 @@ ride_outputs! {
     head_awz: OutputKind::Real, "m/s^2",
         "Head vertical (z) acceleration, Wk-weighted RMS.";
     chest_av: OutputKind::Real, "m/s^2",
-        "Chest total value a_v = (1.4² a_wx² + 1.4² a_wy² + a_wz²)^½ (seed 001 §3.1)."
+        "Chest total value a_v = (1.4² a_wx² + 1.4² a_wy² + a_wz²)^½ (Luo et al. §3.1)."
         => Headline::quantiles(1).ranked(2);
     head_av: OutputKind::Real, "m/s^2",
         "Head total value a_v, the same factors."
         => Headline::quantiles(2).ranked(1);
     comfort_class: OutputKind::Label(COMFORT_CLASSES), "label",
-        "Seed 001 Table 1 class of the larger of chest_av and head_av (where two ranges overlap, the more severe).";
+        "Luo et al. Table 1 class of the larger of chest_av and head_av (where two ranges overlap, the more severe).";
     annoyance_chest_pct: OutputKind::Real, "%",
-        "Annoyance rate of chest_av (seed 001 §3.2, the reading that reproduces its Tables 4–5).";
+        "Annoyance rate of chest_av (Luo et al. §3.2, the reading that reproduces its Tables 4–5).";
     annoyance_head_pct: OutputKind::Real, "%",
         "Annoyance rate of head_av."
         => Headline::quantiles(3);
@@ -94,12 +94,12 @@ ride_outputs! {
         "Frame roll of largest magnitude from level, signed (positive left side down)."
         => Headline::quantiles(5);
     roll_limit_deg: OutputKind::Real, "deg",
-        "Static roll limit α1 (seed 001 §2.1, corrected; rigid frame on compliant tyres).";
+        "Static roll limit α1 (Luo et al. §2.1, corrected; rigid frame on compliant tyres).";
     roll_margin_deg: OutputKind::Real, "deg",
         "roll_limit_deg minus the largest |roll| the run reached."
         => Headline::quantiles(6);
     pitch_limit_up_deg: OutputKind::Real, "deg",
-        "Rearward-tip limit facing uphill, arctan(a/h) (seed 001 §2.2).";
+        "Rearward-tip limit facing uphill, arctan(a/h) (Luo et al. §2.2).";
     pitch_margin_up_deg: OutputKind::Real, "deg",
         "pitch_limit_up_deg minus the largest nose-up pitch reached."
         => Headline::quantiles(7);
@@ -109,11 +109,11 @@ ride_outputs! {
         "pitch_limit_down_deg minus the largest nose-down pitch reached."
         => Headline::quantiles(8);
     slip_angle_up_deg: OutputKind::Real, "deg",
-        "Uphill slip angle, rear drive (seed 001 §2.2, generalised).";
+        "Uphill slip angle, rear drive (Luo et al. §2.2, generalised).";
     slip_margin_up_deg: OutputKind::Real, "deg",
         "slip_angle_up_deg minus the largest nose-up pitch reached.";
     slip_angle_down_deg: OutputKind::Real, "deg",
-        "Downhill slip angle, castors rolling, drive wheels held (seed 001 §2.2, corrected).";
+        "Downhill slip angle, castors rolling, drive wheels held (Luo et al. §2.2, corrected).";
     slip_margin_down_deg: OutputKind::Real, "deg",
         "slip_angle_down_deg minus the largest nose-down pitch reached.";
     wheel_load_min_n: OutputKind::Real, "N",

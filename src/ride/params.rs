@@ -1,4 +1,4 @@
-//! The ride model's parameter registry (MODEL.md §3): every parameter's
+//! The ride model's parameter registry (docs/brief.md §3): every parameter's
 //! name, unit, default, valid range, typical range and meaning, in one
 //! table, generating the per-scenario `#[repr(C)]` struct [`RideParams`]
 //! exactly as [`crate::params`] generates `CrashParams`: every field a scalar
@@ -9,7 +9,7 @@
 //! docs/ride.md §8.6–§8.7. Names shared with the crash registry
 //! (`wheelbase_m`, `seat_height_m`, `rolling_resistance`, `dt_ms`, ...) mean
 //! the same thing; a few have different defaults because the ride reference
-//! is seed 001's powered chair, not a manual chair in a rail vehicle.
+//! is Luo et al.'s powered chair, not a manual chair in a rail vehicle.
 //!
 //! The road profile of `profile = "file"` is not a per-scenario number: it is
 //! loaded once per study into [`super::RideTables`].
@@ -36,7 +36,7 @@ pub const ACCELEROMETERS: &[&str] = &["inertial", "strapdown"];
 pub const ACCEL_INERTIAL: u32 = 0;
 pub const ACCEL_STRAPDOWN: u32 = 1;
 
-/// Seed 001 Table 3: the sum of the 18 segment masses, kg (the LifeMOD
+/// Luo et al. Table 3: the sum of the 18 segment masses, kg (the LifeMOD
 /// occupant, 1.80 m, 50th percentile Chinese adult; the text's "65 kg" is
 /// not what the table sums to).
 pub const TABLE3_MASS_KG: f64 = 59.555;
@@ -106,33 +106,33 @@ macro_rules! ride_params {
 
 ride_params! {
     profile: Kind::Choice(PROFILES), "choice", 0, [0, 4], [0, 4],
-        "Road profile: seed 001 §5.1's \"ditch\" or \"step\", \"combined\" (the ditch road continuing into the step road), \"file\" (profile_file, one table per wheel track) or \"flat\".";
+        "Road profile: Luo et al. §5.1's \"ditch\" or \"step\", \"combined\" (the ditch road continuing into the step road), \"file\" (profile_file, one table per wheel track) or \"flat\".";
     obstacle_side: Kind::Choice(OBSTACLE_SIDES), "choice", 0, [0, 2], [0, 2],
-        "Which wheel track a built-in obstacle spans: \"both\" (full width, seed 001), or only the \"left\" or \"right\" track (excites roll).";
+        "Which wheel track a built-in obstacle spans: \"both\" (full width, Luo et al.), or only the \"left\" or \"right\" track (excites roll).";
     speed_mps: Kind::Real, "m/s", 0.28, [0.02, 3.0], [0.15, 1.5],
-        "Set forward speed of the drive (rear) axle (seed 001: 1.57 rad/s of its drive wheel = 0.28 m/s).";
+        "Set forward speed of the drive (rear) axle (Luo et al.: 1.57 rad/s of its drive wheel = 0.28 m/s).";
     drive_time_constant_s: Kind::Real, "s", 0, [0, 10], [0.05, 1.0],
         "Time constant of the drive's speed loop (traction = total mass / τ × speed error, capped at mu_tyre_ground × rear load); 0 = ideal drive, speed held exactly through obstacles.";
     duration_s: Kind::Real, "s", 0, [0, 600], [0, 60],
         "Record length; 0 = the whole road: until the leading (castor) axle, which starts at the road's origin, reaches its end.";
     ditch_run_in_m: Kind::Real, "m", 2.5, [0.2, 50], [1.0, 5.0],
-        "Ditch road: level run-in before the ditch (seed 001: 2500 mm).";
+        "Ditch road: level run-in before the ditch (Luo et al.: 2500 mm).";
     ditch_width_m: Kind::Real, "m", 0.10, [0.001, 2.0], [0.03, 0.3],
-        "Ditch width along the road (seed 001: 100 mm), vertical walls.";
+        "Ditch width along the road (Luo et al.: 100 mm), vertical walls.";
     ditch_depth_m: Kind::Real, "m", 0.05, [0, 0.5], [0.01, 0.1],
-        "Ditch depth (seed 001: 50 mm), flat bottom.";
+        "Ditch depth (Luo et al.: 50 mm), flat bottom.";
     ditch_run_out_m: Kind::Real, "m", 1.4, [0.2, 50], [1.0, 5.0],
-        "Ditch road: level run-out after the ditch (seed 001: 1400 mm).";
+        "Ditch road: level run-out after the ditch (Luo et al.: 1400 mm).";
     step_run_in_m: Kind::Real, "m", 1.4, [0.2, 50], [1.0, 5.0],
-        "Step road: level run-in before the step (seed 001: 1400 mm); in \"combined\" it follows the ditch.";
+        "Step road: level run-in before the step (Luo et al.: 1400 mm); in \"combined\" it follows the ditch.";
     step_height_m: Kind::Real, "m", 0.04, [0, 0.3], [0.01, 0.08],
-        "Height of the step's front face above the run-in (seed 001: 40 mm), vertical.";
+        "Height of the step's front face above the run-in (Luo et al.: 40 mm), vertical.";
     step_length_m: Kind::Real, "m", 0.70, [0.01, 20], [0.2, 2.0],
-        "Length of the step's top (seed 001: 700 mm).";
+        "Length of the step's top (Luo et al.: 700 mm).";
     step_back_height_m: Kind::Real, "m", 0.03, [-0.3, 0.3], [0, 0.05],
-        "Height of the back section (run-out) above the run-in (seed 001: 30 mm; docs/ride.md §8.1 gives the reading), reached by a vertical drop.";
+        "Height of the back section (run-out) above the run-in (Luo et al.: 30 mm; docs/ride.md §8.1 gives the reading), reached by a vertical drop.";
     step_run_out_m: Kind::Real, "m", 2.0, [0.2, 50], [1.0, 5.0],
-        "Length of the back section after the step (seed 001: 2000 mm).";
+        "Length of the back section after the step (Luo et al.: 2000 mm).";
     wheelbase_m: Kind::Real, "m", 0.55, [0.2, 1.2], [0.40, 0.65],
         "Horizontal distance from the rear (drive) axle to the front castor axles (powered chairs 0.5–0.6 m, manual 0.4–0.45 m).";
     rear_track_m: Kind::Real, "m", 0.55, [0.2, 1.2], [0.45, 0.65],
@@ -140,7 +140,7 @@ ride_params! {
     castor_track_m: Kind::Real, "m", 0.48, [0.2, 1.2], [0.35, 0.60],
         "Lateral distance between the two castor contacts.";
     rear_wheel_radius_m: Kind::Real, "m", 0.178, [0.03, 0.5], [0.15, 0.33],
-        "Rear (drive) wheel radius (seed 001: 0.28 m/s at 1.57 rad/s ⇒ 0.178 m; manual chairs 0.30 m).";
+        "Rear (drive) wheel radius (Luo et al.: 0.28 m/s at 1.57 rad/s ⇒ 0.178 m; manual chairs 0.30 m).";
     castor_radius_m: Kind::Real, "m", 0.10, [0.02, 0.4], [0.05, 0.13],
         "Front castor wheel radius (8-inch castor; 6-inch 0.075 m).";
     rear_tyre_stiffness_n_per_m: Kind::Real, "N/m", 1.0e5, [1e3, 1e7], [5e4, 2.5e5],
@@ -170,7 +170,7 @@ ride_params! {
     seat_x_m: Kind::Real, "m", 0.15, [-0.3, 0.8], [0.0, 0.25],
         "Ischial tuberosities ahead of the rear axle.";
     occupant_mass_kg: Kind::Real, "kg", TABLE3_MASS_KG, [20, 200], [45, 110],
-        "Occupant mass; seed 001 Table 3's segments (59.555 kg in all) scaled in proportion.";
+        "Occupant mass; Luo et al. Table 3's segments (59.555 kg in all) scaled in proportion.";
     cushion_stiffness_n_per_m: Kind::Real, "N/m", 2.0e4, [1e3, 1e7], [1e4, 8e4],
         "Vertical stiffness of the seat cushion and buttock tissue in series under the pelvis (unilateral).";
     cushion_damping_ns_per_m: Kind::Real, "N s/m", 500, [0, 1e5], [200, 2500],

@@ -95,7 +95,7 @@ impl<T: Real> Default for Polyline<T> {
 }
 
 /// The obstacle track and the level track of a built-in profile, from the
-/// parameters (seed 001 §5.1; docs/ride.md §8.1 gives the reading). `None`
+/// parameters (Luo et al. §5.1; docs/ride.md §8.1 gives the reading). `None`
 /// for `profile = "file"`.
 pub fn builtin_track(p: &RideParams<f64>) -> Option<Polyline<f64>> {
     let code = RideParams::code(p.profile);
@@ -126,7 +126,7 @@ pub fn builtin_track(p: &RideParams<f64>) -> Option<Polyline<f64>> {
         }
         PROFILE_STEP => step(&mut line, 0.0),
         PROFILE_COMBINED => {
-            // One road, as seed 001 drove it: the ditch, then the step; the
+            // One road, as Luo et al. drove it: the ditch, then the step; the
             // ditch road's 1400 mm run-out is the step road's 1400 mm run-in,
             // so step_run_in_m is the gap between them.
             let x2 = ditch(&mut line, 0.0);

@@ -1,5 +1,5 @@
 //! Scenario set-up of the ride model: from parameters to the constant
-//! matrices and rows the step uses — lumped occupant bodies from seed 001
+//! matrices and rows the step uses — lumped occupant bodies from Luo et al.
 //! Table 3, the point Jacobians, the mass matrix and its inverse, the
 //! gravitational (geometric) stiffness, the wheels, the road tracks, the
 //! weighting filters and the static equilibrium the run starts from.
@@ -12,7 +12,7 @@
 //! Chair frame: origin on the ground midway between the rear wheel contacts,
 //! x forward (direction of travel), y to the left, z up. The rear (drive)
 //! axle is at (0, ·, r_rear), the castor axles at (L, ·, r_castor). Pitch θ
-//! is positive nose-down (+z turning toward +x, MODEL.md §1); roll φ is
+//! is positive nose-down (+z turning toward +x, docs/brief.md §1); roll φ is
 //! positive left side down (+z turning toward +y).
 //!
 //! Eleven generalised coordinates, displacements from the nominal geometry
@@ -89,7 +89,7 @@ pub const BODY_CHEST: usize = 3;
 pub const BODY_HEAD: usize = 4;
 pub const N_BODIES: usize = 5;
 
-/// One segment of seed 001 Table 3, placed in the seated posture.
+/// One segment of Luo et al. Table 3, placed in the seated posture.
 #[derive(Clone, Copy, Debug)]
 pub struct Segment {
     pub name: &'static str,
@@ -123,7 +123,7 @@ const fn seg(
     }
 }
 
-/// Seed 001 Table 3 (masses kg, inertias kg·mm²), placed seated: seated
+/// Luo et al. Table 3 (masses kg, inertias kg·mm²), placed seated: seated
 /// height 0.939 m (vertex above the seat), shoulder 0.607 m, armpit 0.463 m,
 /// waist 0.228 m above the seat (Table 2's standing heights less the 0.861 m
 /// that stature minus seated height leaves below the seat). Forearms and

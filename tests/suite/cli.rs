@@ -1,4 +1,4 @@
-//! Integration tests of the `chairsim` binary (the CLI contract, MODEL.md §5).
+//! Integration tests of the `chairsim` binary (the CLI contract, docs/brief.md §5).
 //!
 //! Every test works in its own temporary directory, with `XDG_RUNTIME_DIR`
 //! pointed into it (`harness::cli::Sandbox`). Studies are tiny (20 ms
@@ -707,7 +707,7 @@ fn bench_reports_json() {
     }
 }
 
-/// MODEL.md §4's examples of the unbounded distributions, on the tiny study.
+/// docs/brief.md §4's examples of the unbounded distributions, on the tiny study.
 fn model_md_unbounded_study() -> String {
     with_line(
         "occupant_mass_kg",

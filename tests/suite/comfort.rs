@@ -1,7 +1,7 @@
-//! Ride comfort and stability (seed 001, MODEL.md §3, §6): the ISO 2631-1
+//! Ride comfort and stability (Luo et al.; docs/brief.md §3, §6): the ISO 2631-1
 //! weightings against the standard's one-third-octave table, the digital
 //! filters against the analog weighting on pure sines, the evaluation
-//! measures, seed 001 Tables 4–5 (annoyance rate), the stability limits'
+//! measures, Luo et al. Tables 4–5 (annoyance rate), the stability limits'
 //! balances and corrections, and the `chairsim comfort` subcommand.
 
 use std::f64::consts::PI;
@@ -310,7 +310,7 @@ fn mtvv_catches_a_shock_the_rms_dilutes() {
 
 #[test]
 fn total_value_and_direction_factors() {
-    // Seed 001 §3.1: horizontal 1.4, vertical 1.0.
+    // Luo et al. §3.1: horizontal 1.4, vertical 1.0.
     let a_v = total_value([0.1, 0.2, 0.3], &HEALTH_SEATED);
     let expect = ((1.4f64 * 0.1).powi(2) + (1.4f64 * 0.2).powi(2) + 0.09).sqrt();
     assert!((a_v - expect).abs() < 1e-15);
@@ -324,13 +324,13 @@ fn total_value_and_direction_factors() {
     assert_eq!(ComfortSite::Backrest.factors().weightings[0], Weighting::Wc);
     assert_eq!(ComfortSite::Feet.factors().k, [0.25, 0.25, 0.4]);
     assert_eq!(ComfortSite::SeatRotation.factors().k, [0.63, 0.4, 0.2]);
-    // Seed 001's chest and head: a_v below 0.315 is "not uncomfortable".
+    // Luo et al.'s chest and head: a_v below 0.315 is "not uncomfortable".
     assert_eq!(comfort_class(0.2975), Some(ComfortClass::NotUncomfortable));
     assert_eq!(ComfortClass::NotUncomfortable.ride_comfort(), 1.0);
 }
 
 // ---------------------------------------------------------------------------
-// Annoyance rate, seed 001 Tables 4 and 5
+// Annoyance rate, Luo et al. Tables 4 and 5
 
 /// (a_w in m/s², printed annoyance rate in %).
 const SEED_TABLES: [(f64, &str); 4] = [
@@ -345,9 +345,9 @@ fn percent(model: &Annoyance, a_w: f64) -> String {
 }
 
 #[test]
-fn annoyance_reproduces_seed_001_tables_4_and_5() {
+fn annoyance_reproduces_luo_tables_4_and_5() {
     for (a_w, printed) in SEED_TABLES {
-        assert_eq!(percent(&Annoyance::SEED_001, a_w), printed, "a_w = {a_w}");
+        assert_eq!(percent(&Annoyance::LUO_2023, a_w), printed, "a_w = {a_w}");
     }
 }
 
@@ -364,14 +364,14 @@ fn other_readings_of_the_annoyance_method_do_not_reproduce_the_tables() {
     // the head on the ditch becomes 3.49.
     let at_zero = Annoyance {
         lower_limit: (-0.56f64 / 0.48).exp(),
-        ..Annoyance::SEED_001
+        ..Annoyance::LUO_2023
     };
     assert_eq!(percent(&at_zero, 0.2932), "3.49");
     // δ = 0.2 or 0.4 (the seed's quoted range) are far off.
     for delta in [0.2, 0.4] {
         let m = Annoyance {
             delta,
-            ..Annoyance::SEED_001
+            ..Annoyance::LUO_2023
         };
         assert_ne!(percent(&m, 0.2932), "3.48");
     }
@@ -400,7 +400,7 @@ fn annoyance_closed_form_matches_the_printed_integral() {
         sum * h / 3.0
     }
     for m in [
-        Annoyance::SEED_001,
+        Annoyance::LUO_2023,
         Annoyance::from_limits(PERCEPTIBLE_LIMIT, TOLERANCE_LIMIT, 0.5),
     ] {
         for a_w in [0.05, 0.1891, 0.2932, 0.6, 1.5, 2.5, 4.0] {
@@ -414,7 +414,7 @@ fn annoyance_closed_form_matches_the_printed_integral() {
 }
 
 // ---------------------------------------------------------------------------
-// Stability limits (seed 001 §2)
+// Stability limits (Luo et al. §2)
 
 fn geometry(a: f64, h: f64, l: f64) -> PitchGeometry {
     PitchGeometry {
@@ -687,7 +687,7 @@ fn roll_limit_limits_and_small_angle_forms() {
 
 #[test]
 fn printed_roll_equation_uses_h_where_the_balance_needs_h1() {
-    // Seed 001's final equation with h (CG above ground) inside
+    // Luo et al.'s final equation with h (CG above ground) inside
     // K_r/(G_s h cos α1): it agrees with the corrected one only when the
     // roll centre is on the ground (h1 = h).
     fn printed_residual(m: &RollModel, alpha: f64) -> f64 {
@@ -734,7 +734,7 @@ fn printed_roll_equation_uses_h_where_the_balance_needs_h1() {
 #[test]
 fn suspension_roll_stiffness_counts_each_spring_once() {
     // Springs k_s at ±m, wheels at ±n = B/2: a roll dΦ deflects each spring
-    // by m dΦ, so K_r = 2 k_s m². Seed 001's k_s (Bm/n)² is twice that.
+    // by m dΦ, so K_r = 2 k_s m². Luo et al.'s k_s (Bm/n)² is twice that.
     let (ks, m, b) = (20_000.0, 0.12, 0.56);
     let kr = stability::suspension_roll_stiffness(ks, m, b / 2.0, b);
     assert!((kr - 2.0 * ks * m * m).abs() < 1e-9);

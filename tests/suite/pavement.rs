@@ -1,4 +1,4 @@
-//! The ride model (seed 001) in studies: `model = "ride"` through the
+//! The ride model (Luo et al.) in studies: `model = "ride"` through the
 //! engine, the CLI and the ranking designs.
 //!
 //! Roads are shortened (0.3 m run-in and run-out, 0.5 m/s) so a scenario is
@@ -207,7 +207,7 @@ fn cli_runs_simulates_and_ranks_ride_studies() {
             .contains("<svg")
     );
 
-    // Without a study: the ride defaults (seed 001's ditch).
+    // Without a study: the ride defaults (Luo et al.'s ditch).
     let out = sb
         .cmd()
         .args(["simulate", "--model", "ride"])
@@ -288,7 +288,7 @@ fn saltelli_ride_studies_rank_by_head_av() {
 }
 
 /// The reference pavement studies parse, vary what the issue lists and use
-/// seed 001's nominal obstacle at their medians.
+/// Luo et al.'s nominal obstacle at their medians.
 #[test]
 fn pavement_studies_are_valid() {
     let root = root().join("studies");

@@ -1,5 +1,5 @@
-//! Physics validation of the crash model (MODEL.md §6): analytic cases,
-//! conservation, convergence in dt, monotonic trends, seed 000's balances.
+//! Physics validation of the crash model (docs/brief.md §6): analytic cases,
+//! conservation, convergence in dt, monotonic trends, Matsika et al.'s balances.
 //! Each test states the physics it checks; tolerances are derived from the
 //! model's known approximations, not widened to pass.
 
@@ -595,8 +595,8 @@ fn rigid_balance(
 }
 
 #[test]
-fn rigid_occupant_satisfies_seed_000_balances() {
-    // Seed 000 eqs. 5–9 for the occupant. Eq. 6: F_OS = μ R_OS and
+fn rigid_occupant_satisfies_matsika_balances() {
+    // Matsika et al. eqs. 5–9 for the occupant. Eq. 6: F_OS = μ R_OS and
     // F_FR = μ R_FR on a sliding surface (never more on a sticking one).
     // Eqs. 5 and 8 with the inertial load: m_o a = m_o (a_T x̂ + g) + seat +
     // backrest + footrest forces, the footrest force being R_FR on the plate
@@ -667,7 +667,7 @@ fn rigid_occupant_satisfies_seed_000_balances() {
 }
 
 #[test]
-fn wheelchair_satisfies_seed_000_balances() {
+fn wheelchair_satisfies_matsika_balances() {
     // Eq. 12: the braked chair sliding on the floor with F_WR = μ R_WR at the
     // rear wheels and F_WF = μ_r R_WF at the castors (rolling resistance).
     let a_t = 4.0;

@@ -1,6 +1,6 @@
 //! Physics tests of the ride model (src/ride, docs/ride.md §8): statics,
 //! a natural frequency, the wheel-radius filter against closed forms and a
-//! brute-force dilation, energy, the nominal seed 001 runs, monotonic
+//! brute-force dilation, energy, the nominal Luo et al. runs, monotonic
 //! trends, dt convergence, f32 against f64, roll from one-sided obstacles,
 //! and the outputs' consistency with src/comfort.
 
@@ -205,7 +205,7 @@ fn wheel_radius_filter_reaches_the_closed_form_depth_of_a_rectangular_ditch() {
             }
         }
     }
-    // Seed 001's ditch (100 mm wide, 50 mm deep): the 8-inch castor drops
+    // Luo et al.'s ditch (100 mm wide, 50 mm deep): the 8-inch castor drops
     // 13.4 mm, the 0.178 m drive wheel 7.2 mm.
     let xs = [0.0f64, 1.0, 1.0, 1.1, 1.1, 2.0];
     let zs = [0.0f64, 0.0, -0.05, -0.05, 0.0, 0.0];
@@ -362,11 +362,11 @@ fn energy_is_conserved_without_damping_and_decays_with_it() {
     );
 }
 
-// ---------------------------------------------------------------- seed 001
+// ---------------------------------------------------------------- Luo et al.
 
 #[test]
-fn nominal_ditch_lies_in_seed_001_table_4_range() {
-    // Seed 001 Table 4 (ditch): chest 0.1891, head 0.2932 m/s².
+fn nominal_ditch_lies_in_luo_table_4_range() {
+    // Luo et al. Table 4 (ditch): chest 0.1891, head 0.2932 m/s².
     let out = run(&with_profile(PROFILE_DITCH));
     assert_eq!(out.status, STATUS_OK as f64);
     for (site, a) in [("chest", out.chest_av), ("head", out.head_av)] {
@@ -374,14 +374,14 @@ fn nominal_ditch_lies_in_seed_001_table_4_range() {
     }
     assert!(
         out.head_av > out.chest_av,
-        "the head swings more (seed 001 §5.2)"
+        "the head swings more (Luo et al. §5.2)"
     );
     assert_eq!(out.lift_off, 0.0);
 }
 
 #[test]
-fn nominal_step_lies_above_seed_001_table_5_by_the_documented_factor() {
-    // Seed 001 Table 5 (step): chest 0.2531, head 0.2975 m/s². The model
+fn nominal_step_lies_above_luo_table_5_by_the_documented_factor() {
+    // Luo et al. Table 5 (step): chest 0.2531, head 0.2975 m/s². The model
     // gives about 1.5× (chest) and 2.1× (head): its step is harsher than
     // its ditch, the seed's is not; docs/ride.md §8.7 gives the analysis.
     // This pins the gap so that a change that moves it is noticed.
@@ -604,7 +604,7 @@ fn outputs_are_consistent_with_the_comfort_module() {
         assert!((o.head_av - av(o.head_awx, o.head_awy, o.head_awz)).abs() < 1e-12);
         let class = comfort_class(o.chest_av.max(o.head_av)).unwrap();
         assert_eq!(o.comfort_class, comfort_code(class) as f64);
-        let rate = |a: f64| 100.0 * Annoyance::SEED_001.rate(a);
+        let rate = |a: f64| 100.0 * Annoyance::LUO_2023.rate(a);
         assert!((o.annoyance_chest_pct - rate(o.chest_av)).abs() < 1e-12);
         assert!((o.annoyance_head_pct - rate(o.head_av)).abs() < 1e-12);
 

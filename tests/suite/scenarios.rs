@@ -1,4 +1,4 @@
-//! Whole-scenario behaviour checked against seed 000's account of the sled
+//! Whole-scenario behaviour checked against Matsika et al.'s account of the sled
 //! tests and against closed forms where a scenario has one: restraint and
 //! securement ordering, facing, secondary-collision kinematics, tabulated
 //! inputs, and the f32 engine against the f64 reference.
@@ -34,7 +34,7 @@ fn sled(extra: &[(&str, f64)]) -> CrashOutcome<f64> {
 
 #[test]
 fn unsecured_and_unrestrained_is_the_worst_case() {
-    // Seed 000 §3: with neither securement nor restraint the occupant's
+    // Matsika et al. §3: with neither securement nor restraint the occupant's
     // excursion is largest. Every other cell of the 3 × 3 matrix is lower.
     let worst = sled(&[]);
     for tiedowns in [0.0, 1.0, 2.0] {
@@ -78,7 +78,7 @@ fn restraints_and_securement_do_what_they_are_for() {
 
 #[test]
 fn rearward_facing_occupant_is_held_by_the_backrest() {
-    // Seed 000 §3: forward facing is the worst case. Facing rearward, the
+    // Matsika et al. §3: forward facing is the worst case. Facing rearward, the
     // deceleration presses the occupant into the backrest.
     let forward = sled(&[("tiedowns", 2.0)]);
     let rearward = sled(&[("tiedowns", 2.0), ("facing", 1.0)]);
@@ -91,7 +91,7 @@ fn rearward_facing_occupant_is_held_by_the_backrest() {
 
 #[test]
 fn the_occupant_continues_forward_and_the_feet_rotate_at_the_footrest_edge() {
-    // Seed 000 §2.1.3 and eq. 11: the feet slide to the plate's front edge
+    // Matsika et al. §2.1.3 and eq. 11: the feet slide to the plate's front edge
     // and rotate about it; the occupant carries on forward off the seat.
     let p = params(&[("tiedowns", 2.0), ("obstacle", 0.0)]);
     let s = Setup::new(&p);
