@@ -2,13 +2,13 @@
 //! scenario, and a rayon batch of the reference study. Throughput is in
 //! scenario-steps so the figures compare directly with `chairsim bench`.
 
-use chairsim::engine::{Precision, run_in_memory, scenario_steps};
-use chairsim::model::dynamics::{CrashState, step};
-use chairsim::model::geometry::Setup;
-use chairsim::model::{BATCH_LANES, BatchReal, Tables, simulate, simulate_batch};
 use chairsim::models::Crash;
-use chairsim::params::CrashParams;
-use chairsim::real::Real;
+use chairsim::models::crash::dynamics::{CrashState, step};
+use chairsim::models::crash::geometry::Setup;
+use chairsim::models::crash::params::CrashParams;
+use chairsim::models::crash::{BATCH_LANES, BatchReal, Tables, simulate, simulate_batch};
+use chairsim::num::real::Real;
+use chairsim::run::{Precision, run_in_memory, scenario_steps};
 use chairsim::study::Study;
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;

@@ -15,9 +15,9 @@
 //! time; `batch` runs them through `simulate_batch`). 16 scenarios are 112 000
 //! steps (3 000 settling and 4 000 tracked each).
 
-use chairsim::engine::scenario_steps;
-use chairsim::model::{BatchReal, Tables, simulate, simulate_batch};
 use chairsim::models::Crash;
+use chairsim::models::crash::{BatchReal, Tables, simulate, simulate_batch};
+use chairsim::run::scenario_steps;
 use chairsim::study::Study;
 use std::hint::black_box;
 use std::path::Path;

@@ -2,38 +2,30 @@
 //! rail vehicles, run as large Monte Carlo studies, with the factors ranked by
 //! global sensitivity analysis.
 //!
-//! Data flows one way: study file → validated [`study::Study`] → sampled
-//! scenarios ([`sampling`]) → engine ([`engine`]) → outcomes → summaries
-//! ([`stats`]) → ranking ([`ranking`]) → report ([`report`]). The modules
-//! depend on each other one way too, over shared leaves ([`error`],
-//! [`real`], [`registry`], [`rng`]): no cycle, which the `architecture`
-//! test below checks.
+//! The top-level modules are the stages, in data-flow order: study file →
+//! validated [`study::Study`] → sampled points ([`sampling`]) → the one
+//! runner ([`run`]: point sources, CPU engine, GPU batches, fold, shards,
+//! checkpoints) → summaries ([`stats`]) → sensitivity indices
+//! ([`sensitivity`]) and rankings ([`ranking`]) → report ([`report`]). Each
+//! model is a folder of [`models`] (`crash`, `ride`) behind the
+//! [`models::Model`] trait; [`gpu`] is the model-generic WGSL host. Shared
+//! leaves: [`error`], [`num`] (the number trait, vec2), [`registry`]. The
+//! modules depend on each other one way, and a stage names no concrete
+//! model: the `architecture` test below checks both.
 
-pub mod checkpoint;
+pub mod bench;
 pub mod comfort;
-pub mod dist;
-pub mod engine;
 pub mod error;
-pub mod flops;
-pub mod fold;
 pub mod gpu;
-pub mod injury;
-pub mod model;
 pub mod models;
-pub mod output;
-pub mod params;
+pub mod num;
 pub mod plot;
 pub mod ranking;
-pub mod real;
 pub mod registry;
 pub mod report;
-pub mod ride;
-pub mod rng;
+pub mod run;
 pub mod sampling;
 pub mod sensitivity;
-pub mod shard;
-pub mod source;
-pub mod space;
 pub mod stats;
 pub mod study;
 
@@ -377,6 +369,40 @@ mod architecture {
             .collect()
     }
 
+    /// The stages (every top-level module but the models, the binary's
+    /// command line and the bench instruments) whose code outside its tests
+    /// names a concrete model: (file, model).
+    fn concrete_model_uses() -> Vec<(String, String)> {
+        let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+        let mut files = Vec::new();
+        rust_files(&src, &mut files);
+        files.sort();
+        let mut found = Vec::new();
+        for path in files {
+            let rel = path
+                .strip_prefix(&src)
+                .unwrap()
+                .to_string_lossy()
+                .into_owned();
+            let top = rel.split('/').next().unwrap().trim_end_matches(".rs");
+            if ["models", "cli", "bench", "lib", "main"].contains(&top) {
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).unwrap();
+            // Unit tests sit at the end of a file, in a `#[cfg(test)] mod`.
+            let code = code_of(text.split("\n#[cfg(test)]\nmod ").next().unwrap());
+            let t = tokens(&code);
+            for w in t.windows(3) {
+                if w[0] == "models" && w[1] == "::" && (w[2] == "crash" || w[2] == "ride") {
+                    found.push((rel.clone(), w[2].clone()));
+                }
+            }
+        }
+        found.sort();
+        found.dedup();
+        found
+    }
+
     #[test]
     fn the_reference_scan_sees_code_only() {
         let text = r##"
@@ -414,7 +440,7 @@ mod architecture {
     #[test]
     fn top_level_modules_depend_one_way() {
         let graph = module_graph();
-        assert!(graph.contains_key("engine") && graph.contains_key("cli"));
+        assert!(graph.contains_key("run") && graph.contains_key("cli"));
         if let Some(cycle) = find_cycle(&graph) {
             panic!(
                 "a dependency cycle among the top-level modules: {}\nthe graph:\n{}",
@@ -439,25 +465,37 @@ mod architecture {
             "report",
             "ranking produces results; report writes report.html",
         );
-        for n in ["model", "params", "engine", "ride"] {
-            forbid("real", n, "the number trait knows no model");
+        for n in ["sensitivity", "ranking", "run", "stats", "report"] {
+            forbid(
+                "study",
+                n,
+                "the study comes before the run and the analysis",
+            );
         }
-        for n in ["sensitivity", "ranking"] {
-            forbid("study", n, "the study comes before the analysis");
+        for n in ["run", "stats", "ranking", "report"] {
+            forbid("models", n, "a model knows nothing of the stages after it");
+            forbid(
+                "gpu",
+                n,
+                "the GPU host knows nothing of the stages after it",
+            );
         }
+        forbid("gpu", "models", "the GPU host is generic over the model");
         // The shared leaves use nothing of the crate (error: the registry,
         // for its "did you mean" suggestions).
-        for (m, allowed) in [
-            ("registry", ""),
-            ("real", ""),
-            ("rng", ""),
-            ("error", "registry"),
-        ] {
+        for (m, allowed) in [("registry", ""), ("num", ""), ("error", "registry")] {
             for n in graph.get(m).into_iter().flatten() {
                 if n != allowed {
                     broken.push(format!("{m} uses {n}: it is a shared leaf"));
                 }
             }
+        }
+        // The stages are written against the `Model` trait: outside their
+        // tests, they name no concrete model (`models::crash`, `models::ride`).
+        for (file, model) in concrete_model_uses() {
+            broken.push(format!(
+                "{file} names models::{model}: a stage sees only the Model trait"
+            ));
         }
         assert!(
             broken.is_empty(),

@@ -10,9 +10,6 @@ use std::process::ExitCode;
 use clap::Parser;
 
 mod cli;
-mod cli_comfort;
-mod cli_rank;
-mod cli_sa;
 
 fn main() -> ExitCode {
     let args = cli::Cli::parse();

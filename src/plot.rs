@@ -7,7 +7,7 @@
 //! character); no font feature is needed.
 //!
 //! Files are rendered into memory and written with
-//! [`crate::output::write_atomically`] (a temporary file in the target
+//! [`crate::run::output::write_atomically`] (a temporary file in the target
 //! directory, renamed over the target, mode 0666 less the umask), so a reader
 //! never sees a partial plot and a failed plot leaves nothing behind.
 
@@ -102,7 +102,7 @@ fn finite_runs(x: &[f64], y: &[f64]) -> Vec<Vec<(f64, f64)>> {
 
 /// Writes the rendered SVG to `path`, atomically.
 fn write_svg(path: &Path, svg: &str) -> Result<(), PlotError> {
-    crate::output::write_atomically(path, |w| w.write_all(svg.as_bytes()))?;
+    crate::run::output::write_atomically(path, |w| w.write_all(svg.as_bytes()))?;
     Ok(())
 }
 

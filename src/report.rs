@@ -25,14 +25,14 @@ use plotters::coord::ranged1d::SegmentValue;
 use plotters::prelude::*;
 use serde_json::Value;
 
-use crate::dist::Distribution;
 use crate::error::{Error, Result};
-use crate::output::{AtomicFile, write_atomically};
 use crate::ranking::{
     self, ConvergencePoint, Finished, IndexSet, Method, OutputRanking, Ranking, RunInfo,
 };
 use crate::registry::OutputKind;
-use crate::space::Space;
+use crate::run::output::{AtomicFile, write_atomically};
+use crate::sampling::dist::Distribution;
+use crate::sampling::space::Space;
 use crate::study::{ModelKind, Study};
 
 /// What a report is made of.

@@ -946,7 +946,7 @@ pub(crate) fn selected_summary(selected: &[usize], summary: &StudySummary) -> Va
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::CRASH_OUTPUTS;
+    use crate::models::crash::CRASH_OUTPUTS;
 
     /// SplitMix64: a tiny deterministic generator for test data.
     struct Rng(u64);
@@ -1216,7 +1216,7 @@ mod tests {
     }
 
     fn index(name: &str) -> usize {
-        crate::model::crash_output(name).unwrap().0
+        crate::models::crash::crash_output(name).unwrap().0
     }
 
     /// A synthetic crash row: status cycles ok, ok, ok, nonfinite, unstable.
@@ -1323,7 +1323,7 @@ mod tests {
         let text =
             serde_json::to_string(&StudySummary::for_outputs(CRASH_OUTPUTS).to_saved()).unwrap();
         let saved: SavedSummary = serde_json::from_str(&text).unwrap();
-        let e = StudySummary::from_saved(crate::ride::RIDE_OUTPUTS, saved).unwrap_err();
+        let e = StudySummary::from_saved(crate::models::ride::RIDE_OUTPUTS, saved).unwrap_err();
         assert!(
             e.contains("outputs saved") || e.contains("registry has"),
             "{e}"

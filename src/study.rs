@@ -46,15 +46,12 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::dist::Distribution;
 use crate::error::{Error, Result, did_you_mean};
-use crate::model::CRASH_OUTPUTS;
 use crate::models::{Crash, Model, ModelTables, Ride, StudyView};
-use crate::params::CRASH_PARAMS;
 use crate::registry::{Kind, OutputKind, OutputSpec, ParamSpec};
-use crate::ride::{RIDE_OUTPUTS, RIDE_PARAMS};
+use crate::sampling::dist::Distribution;
+use crate::sampling::space::{self, Ordered, Space, as_number, quoted, type_name};
 use crate::sampling::{PointSet, Sampler, SamplingError};
-use crate::space::{self, Ordered, Space, as_number, quoted, type_name};
 
 pub use crate::models::MAX_SCENARIO_STEPS;
 /// Which model a study runs (see [`crate::models`]).
@@ -223,8 +220,13 @@ pub const MAX_CLAMP_PROBABILITY: f64 = 1e-3;
 pub type ClampMask = u128;
 
 // Every parameter is varied at most once, so a mask bit per varied one fits.
-const _: () = assert!(CRASH_PARAMS.len() <= ClampMask::BITS as usize);
-const _: () = assert!(RIDE_PARAMS.len() <= ClampMask::BITS as usize);
+const _: () = {
+    let mut k = 0;
+    while k < ModelKind::ALL.len() {
+        assert!(ModelKind::ALL[k].params().len() <= ClampMask::BITS as usize);
+        k += 1;
+    }
+};
 
 impl Study {
     /// The nominal study: every parameter at its default, nothing varied,
@@ -237,7 +239,7 @@ impl Study {
             sampler: Sampler::Random,
             design: Design::Points,
             seed: 0,
-            outputs: (0..CRASH_OUTPUTS.len()).collect(),
+            outputs: (0..ModelKind::Crash.outputs().len()).collect(),
             rank_outputs: Vec::new(),
             base: ModelKind::Crash.default_fields(),
             varied: Vec::new(),
@@ -855,12 +857,12 @@ impl StudyView for Study {
     }
 }
 
-/// An output of either model by name (the two registries share only
-/// `status`, a label in both).
+/// An output of any model by name, the first model's first (the
+/// registries share only `status`, a label in each).
 pub fn output_spec_named(name: &str) -> Option<&'static OutputSpec> {
-    CRASH_OUTPUTS
+    ModelKind::ALL
         .iter()
-        .chain(RIDE_OUTPUTS)
+        .flat_map(|k| k.outputs())
         .find(|o| o.name == name)
 }
 
@@ -889,7 +891,7 @@ pub fn param_json(spec: &ParamSpec, v: f64) -> serde_json::Value {
 // ---------------------------------------------------------------------------
 // Raw form: what serde reads, before any validation.
 
-// `Ordered`: a TOML table with its keys in document order (crate::space).
+// `Ordered`: a TOML table with its keys in document order (crate::sampling::space).
 
 /// A study file as parsed: sections are tables; unknown sections collected.
 #[derive(Debug, Deserialize)]
@@ -1713,8 +1715,9 @@ fn validate_name(source: &str, field: &str, name: &str) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::params::{self, CrashParams};
-    use crate::ride::RideParams;
+    use crate::models::crash::CRASH_OUTPUTS;
+    use crate::models::crash::params::{self, CRASH_PARAMS, CrashParams};
+    use crate::models::ride::{RIDE_OUTPUTS, RIDE_PARAMS, RideParams};
 
     /// The crash base parameters of a crash study.
     fn crash_base(s: &Study) -> CrashParams<f64> {
@@ -1898,7 +1901,7 @@ mod tests {
         let p = mass.clamp.unwrap();
         assert!((p - 3.167124183311992e-5).abs() < 1e-18, "{p:e}");
         let q = chair.clamp.unwrap();
-        assert!((q - crate::dist::normal_cdf((4f64.ln() - 2.8) / 0.3)).abs() < 1e-18);
+        assert!((q - crate::sampling::dist::normal_cdf((4f64.ln() - 2.8) / 0.3)).abs() < 1e-18);
         assert_eq!(
             s.warnings,
             [

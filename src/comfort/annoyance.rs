@@ -23,7 +23,7 @@
 //! `(a μ + b)[Q(z_l) − Q(z_u)] + a σ [φ(z_l) − φ(z_u)]` with z = (y − μ)/σ,
 //! and the part above the clip, where v = 1, adds Q(z_u). No quadrature.
 
-use crate::dist::normal_sf;
+use crate::sampling::dist::normal_sf;
 
 /// The parameters of the annoyance-rate model.
 #[derive(Clone, Copy, Debug, PartialEq)]

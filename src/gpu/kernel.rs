@@ -178,7 +178,7 @@ struct PassClock {
 }
 
 /// One pass of a batch through an entry point.
-pub(super) struct Pass {
+pub(crate) struct Pass {
     /// The entry point.
     pub entry: &'static str,
     /// The error stage.
@@ -191,7 +191,7 @@ pub(super) struct Pass {
 
 /// The buffer a pass reads back.
 #[derive(Clone, Copy, PartialEq, Eq)]
-pub(super) enum Readback {
+pub(crate) enum Readback {
     Outcomes,
     Progress,
 }
@@ -357,7 +357,7 @@ impl<M: KernelModel> Kernel<M> {
 
     /// [`Self::simulate`], handing each batch's outcomes (in the order of
     /// its parameters) to `each` with the batch.
-    pub(super) fn simulate_batches(
+    pub(crate) fn simulate_batches(
         &self,
         params: &[M::Params],
         tables: &M::Tables,
@@ -395,7 +395,7 @@ impl<M: KernelModel> Kernel<M> {
     }
 
     /// A device error at `stage`.
-    pub(super) fn device_error(&self, stage: &'static str, message: String) -> GpuError {
+    pub(crate) fn device_error(&self, stage: &'static str, message: String) -> GpuError {
         GpuError::Device {
             adapter: self.gpu.info.name.clone(),
             stage,
@@ -406,7 +406,7 @@ impl<M: KernelModel> Kernel<M> {
     /// One batch through `pass`, sliced as [`Self::with_steps_per_dispatch`]
     /// says (and sliced again where a model with adaptive slicing faulted);
     /// the staging buffer of what `pass` reads back.
-    pub(super) fn run_batch(
+    pub(crate) fn run_batch(
         &self,
         pass: &Pass,
         params: &[M::Params],
@@ -611,7 +611,7 @@ impl<M: KernelModel> Kernel<M> {
     }
 }
 
-pub(super) fn pipeline(
+pub(crate) fn pipeline(
     gpu: &Gpu,
     layout: Option<&wgpu::PipelineLayout>,
     module: &wgpu::ShaderModule,
@@ -631,7 +631,7 @@ pub(super) fn pipeline(
 /// A buffer holding `bytes`. Written through the queue rather than mapped
 /// at creation: on a lost device a mapping panics inside wgpu, a queue
 /// write only reports an error to the scope.
-pub(super) fn upload(
+pub(crate) fn upload(
     gpu: &Gpu,
     label: &str,
     bytes: &[u8],
@@ -643,7 +643,7 @@ pub(super) fn upload(
     b
 }
 
-pub(super) fn storage(gpu: &Gpu, label: &str, bytes: &[u8]) -> wgpu::Buffer {
+pub(crate) fn storage(gpu: &Gpu, label: &str, bytes: &[u8]) -> wgpu::Buffer {
     upload(
         gpu,
         label,
@@ -652,7 +652,7 @@ pub(super) fn storage(gpu: &Gpu, label: &str, bytes: &[u8]) -> wgpu::Buffer {
     )
 }
 
-pub(super) fn buffer(gpu: &Gpu, label: &str, size: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
+pub(crate) fn buffer(gpu: &Gpu, label: &str, size: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
     gpu.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some(label),
         size,
@@ -661,7 +661,7 @@ pub(super) fn buffer(gpu: &Gpu, label: &str, size: u64, usage: wgpu::BufferUsage
     })
 }
 
-pub(super) fn staging(gpu: &Gpu, size: u64) -> wgpu::Buffer {
+pub(crate) fn staging(gpu: &Gpu, size: u64) -> wgpu::Buffer {
     buffer(
         gpu,
         "staging",
@@ -671,7 +671,7 @@ pub(super) fn staging(gpu: &Gpu, size: u64) -> wgpu::Buffer {
 }
 
 /// Workgroups for `n` invocations.
-pub(super) fn workgroups(n: usize) -> u32 {
+pub(crate) fn workgroups(n: usize) -> u32 {
     (n as u32).div_ceil(WORKGROUP_SIZE)
 }
 

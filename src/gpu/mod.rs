@@ -41,7 +41,7 @@
 //! every WGSL file has its Rust value in [`shaders::ShaderFile::constants`],
 //! and `tests/suite/gpu.rs` finds each and compares: a WGSL constant without a
 //! Rust counterpart fails. `shaders/common/philox.wgsl` is Philox4x32-10
-//! with the cross-backend counter layout of [`crate::rng`], tested on the
+//! with the cross-backend counter layout of [`crate::sampling::rng`], tested on the
 //! device against Random123's known answers; parameters are still sampled
 //! on the CPU.
 //!
@@ -106,26 +106,17 @@
 //!   barely lifts past the tip limit) can flip. `tests/suite/gpu.rs` measures it.
 
 mod context;
-mod crash;
 mod kernel;
 mod philox;
-mod ride;
 pub mod shaders;
 
 pub use context::{Gpu, GpuInfo};
-pub use crash::{
-    CrashGlobals, CrashKernel, CrashModel, CrashProgress, TRACKER_WORDS, steps_per_dispatch,
-};
 pub use kernel::{
     CANARY_LOOPS, Dispatch, Kernel, KernelModel, LOOP_BUDGET, MAX_BATCH, RUN_ENDED, RUN_FAULTED,
     Run,
 };
+pub(crate) use kernel::{Pass, Readback};
 pub use philox::{PhiloxJob, PhiloxKernel, PhiloxResult};
-pub use ride::{
-    GpuLimits, GpuPolyline, GpuRideSetup, GpuWheel, LINE_LEFT, LINE_RIGHT, LINE_TABLE,
-    RIDE_TRACKER_WORDS, RideBatch, RideGlobals, RideKernel, RideModel, RideProgress, TRACK_LEFT,
-    TRACK_RIGHT, ride_steps_per_dispatch,
-};
 
 /// Invocations per workgroup of every kernel (WGSL `WORKGROUP_SIZE`).
 pub const WORKGROUP_SIZE: u32 = 64;

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use crate::error::{Error, Result};
-use crate::ride::RideTables;
+use crate::models::ride::RideTables;
 
 /// The data rows of a numeric CSV file with exactly the columns `header`
 /// (checked), each with its line number: every cell a finite number, at

@@ -12,19 +12,24 @@
 //! data without knowing its type hold it model-tagged ([`ModelTables`],
 //! [`ModelKernel`]) and reach the typed value through the trait.
 
+pub mod crash;
 pub mod files;
+pub mod ride;
 
 use std::fmt::Debug;
 use std::path::Path;
 
 use crate::error::{Error, GpuError, Result};
-use crate::gpu::{CrashKernel, Gpu, RideKernel};
-use crate::injury::INJURY_BIN_S;
-use crate::model::{self, BatchReal, CRASH_OUTPUTS, Tables};
-use crate::params::{self, CRASH_PARAMS, CrashParams, OBSTACLE_NONE, PULSE_FILE};
-use crate::real::Real;
+use crate::gpu::Gpu;
+use crate::models::crash::injury::INJURY_BIN_S;
+use crate::models::crash::params::{self, CRASH_PARAMS, CrashParams, OBSTACLE_NONE, PULSE_FILE};
+use crate::num::real::Real;
 use crate::registry::{self, Headlines, OutputSpec, ParamSpec};
-use crate::ride::{self, RIDE_OUTPUTS, RIDE_PARAMS, RideParams, RideTables};
+pub use crash::BatchReal;
+use crash::gpu::CrashKernel;
+use crash::{CRASH_OUTPUTS, Tables};
+use ride::gpu::RideKernel;
+use ride::{RIDE_OUTPUTS, RIDE_PARAMS, RideParams, RideTables};
 
 use files::{load_road, load_table};
 
@@ -32,6 +37,14 @@ use files::{load_road, load_table};
 /// guard against a runaway study, far above any sensible one (the rail
 /// reference takes 7000).
 pub const MAX_SCENARIO_STEPS: f64 = 2e7;
+
+/// Every WGSL kernel, by name, and its files: each model's and the Philox
+/// test kernel (the constants and layout checks go through them all).
+pub const KERNELS: &[(&str, &[crate::gpu::shaders::ShaderFile])] = &[
+    ("crash", crash::gpu::FILES),
+    ("ride", ride::gpu::FILES),
+    ("philox", crate::gpu::shaders::PHILOX_FILES),
+];
 
 /// Which model a study runs: the run-time tag of a [`Model`] type.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -71,8 +84,11 @@ impl Registry {
 }
 
 impl ModelKind {
+    /// Every model, in registry order.
+    pub const ALL: [ModelKind; 2] = [ModelKind::Crash, ModelKind::Ride];
+
     /// The model's registries.
-    pub fn registry(self) -> Registry {
+    pub const fn registry(self) -> Registry {
         match self {
             ModelKind::Crash => Crash::REGISTRY,
             ModelKind::Ride => Ride::REGISTRY,
@@ -85,7 +101,7 @@ impl ModelKind {
 
     /// The model's per-scenario numeric parameters, in struct order
     /// ([`crate::study::Varied::field`] indexes this).
-    pub fn params(self) -> &'static [ParamSpec] {
+    pub const fn params(self) -> &'static [ParamSpec] {
         self.registry().params
     }
 
@@ -163,7 +179,7 @@ impl ModelTables<f64> {
 }
 
 /// A model's started GPU kernel, tagged with the model (what an
-/// [`crate::engine::Engine`] holds; [`Model::kernel`] gives the typed one).
+/// [`crate::run::Engine`] holds; [`Model::kernel`] gives the typed one).
 pub enum ModelKernel {
     Crash(CrashKernel),
     Ride(RideKernel),
@@ -186,10 +202,35 @@ impl ModelKernel {
         }
     }
 
-    /// The crash model's kernel, if it is that (for the bench's pass
-    /// timing).
+    /// The crash model's kernel, if it is that.
     pub fn crash(&self) -> Option<&CrashKernel> {
         Crash::kernel(self)
+    }
+
+    /// Seconds the kernel took to compile (for `bench`).
+    pub fn compile_s(&self) -> f64 {
+        match self {
+            ModelKernel::Crash(k) => k.compile_s(),
+            ModelKernel::Ride(k) => k.compile_s(),
+        }
+    }
+
+    /// The kernel with its compute passes timed by timestamp queries, where
+    /// the device has them (for `bench`).
+    pub fn with_pass_timing(self) -> Self {
+        match self {
+            ModelKernel::Crash(k) => ModelKernel::Crash(k.with_pass_timing()),
+            ModelKernel::Ride(k) => ModelKernel::Ride(k.with_pass_timing()),
+        }
+    }
+
+    /// The device seconds of the passes timed since the last call, or why
+    /// there are none.
+    pub fn take_gpu_pass_s(&self) -> std::result::Result<f64, String> {
+        match self {
+            ModelKernel::Crash(k) => k.take_gpu_pass_s(),
+            ModelKernel::Ride(k) => k.take_gpu_pass_s(),
+        }
     }
 
     /// The device the kernel runs on.
@@ -327,7 +368,7 @@ pub trait Model: Sized + Send + Sync + 'static {
 }
 
 /// The crash model (docs/brief.md §2): [`CrashParams`], [`Tables`],
-/// [`CRASH_OUTPUTS`], [`model::simulate`] and [`model::simulate_batch`],
+/// [`CRASH_OUTPUTS`], [`crash::simulate`] and [`crash::simulate_batch`],
 /// [`CrashKernel`].
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Crash;
@@ -375,8 +416,8 @@ impl Model for Crash {
         check_value: <Crash as Model>::check_value,
     };
     // Tasks of a few batches each: the batch step runs
-    // `model::BATCH_LANES` scenarios side by side.
-    const CPU_TASK: usize = 4 * model::BATCH_LANES;
+    // `crash::BATCH_LANES` scenarios side by side.
+    const CPU_TASK: usize = 4 * crash::BATCH_LANES;
 
     type Params<T: Real> = CrashParams<T>;
     type Tables<T: Real> = Tables<T>;
@@ -510,7 +551,7 @@ impl Model for Crash {
 
     fn simulate<T: BatchReal>(p: &CrashParams<f64>, tables: &Tables<T>) -> Simulated {
         Simulated {
-            outputs: model::simulate::<T>(&p.cast(), tables).values().to_vec(),
+            outputs: crash::simulate::<T>(&p.cast(), tables).values().to_vec(),
             steps: scenario_steps(p),
         }
     }
@@ -518,7 +559,7 @@ impl Model for Crash {
     fn simulate_batch<T: BatchReal>(ps: &[CrashParams<f64>], tables: &Tables<T>) -> Vec<Simulated> {
         let cast: Vec<CrashParams<T>> = ps.iter().map(|p| p.cast()).collect();
         ps.iter()
-            .zip(model::simulate_batch::<T>(&cast, tables))
+            .zip(crash::simulate_batch::<T>(&cast, tables))
             .map(|(p, outcome)| Simulated {
                 outputs: outcome.values().to_vec(),
                 steps: scenario_steps(p),
@@ -610,7 +651,7 @@ impl Model for Ride {
         source: &str,
         strict: bool,
     ) -> Result<(RideTables<f64>, Vec<String>)> {
-        use crate::ride::params::PROFILE_FILE;
+        use crate::models::ride::params::PROFILE_FILE;
         let section = if strict { "fixed." } else { "" };
         let file_possible = study.choice_codes("profile").contains(&PROFILE_FILE);
         if file_possible && study.file("profile_file").is_none() {

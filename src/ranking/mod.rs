@@ -9,11 +9,11 @@
 //! [BA_1..BA_k,] B on a 2k-dimensional scrambled Sobol' base, in `replicates`
 //! independent scrambles (replicate m has seed `seed + m`), or Morris
 //! trajectories on a `levels`-level grid. The design is a point source of
-//! the engine's one runner ([`crate::source::PointSource`]): the engine
+//! the engine's one runner ([`crate::run::source::PointSource`]): the engine
 //! simulates, writes and folds its scenarios in chunks of whole base rows or
 //! trajectories (each replicate chunked on its own), with checkpoints,
 //! shards and the GPU's batches exactly as for any study
-//! ([`crate::engine`]), so a ranking study can be sharded
+//! ([`crate::run`]), so a ranking study can be sharded
 //! (`--shard I/N`, then `chairsim merge`, which ranks the merged run:
 //! [`rank_merged`]) and resumed (`--resume`). This module adds the ranking
 //! to the finished run ([`RunHooks`]).
@@ -26,7 +26,7 @@
 //!   <outputs>`. Inputs are written as in ordinary runs (numbers, `true` /
 //!   `false`, choice labels); the outputs are the study's `outputs`, plus
 //!   the ranked outputs and `status` if the study left them out (the
-//!   analysis needs them: [`crate::engine::written_outputs`]). This is the
+//!   analysis needs them: [`crate::run::written_outputs`]). This is the
 //!   layout `chairsim sa analyze` reads.
 //! * `summary.json`: the [`StudySummary`] of every scenario (as ordinary
 //!   runs), the study, the manifest, the `groups` and a `ranking` object
@@ -79,25 +79,25 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
-use crate::engine::{Engine, RunHooks, run_with_hooks};
 use crate::error::{Error, Result};
-use crate::fold::Row;
-use crate::output::AtomicFile;
 use crate::registry::{OutputKind, OutputSpec};
+use crate::run::fold::Row;
+use crate::run::output::AtomicFile;
+use crate::run::source::PointSource;
+pub use crate::run::source::{CONFIDENCE, DesignInfo, RESAMPLES};
+use crate::run::{Engine, RunHooks, run_with_hooks};
+use crate::sampling::space::{Factor, Group, Space, parse_distribution};
 use crate::sensitivity::morris::morris_indices;
 use crate::sensitivity::samples::{self, Exclusions};
 use crate::sensitivity::sobol::{self, CiChoice, SaltelliOutputs, SobolOptions};
 use crate::sensitivity::{AnalysisError, Interval, regression};
-use crate::source::PointSource;
-pub use crate::source::{CONFIDENCE, DesignInfo, RESAMPLES};
-use crate::space::{Factor, Group, Space, parse_distribution};
 use crate::stats::StudySummary;
 use crate::study::{Design, ModelKind, Study};
 
-/// Scenarios per chunk, nominally (as the engine's [`crate::fold::CHUNK`]):
+/// Scenarios per chunk, nominally (as the engine's [`crate::run::fold::CHUNK`]):
 /// a ranking design's chunks are the whole base rows or trajectories that
 /// fit in it.
-pub const CHUNK_SCENARIOS: u64 = crate::fold::CHUNK;
+pub const CHUNK_SCENARIOS: u64 = crate::run::fold::CHUNK;
 /// The smallest prefix of the convergence curves.
 const CONVERGENCE_START: u64 = 16;
 
@@ -863,15 +863,15 @@ pub fn ranking_csv(r: &Ranking) -> String {
 
 /// Writes [`ranking_csv`] to `path`, atomically.
 pub fn write_ranking_csv(path: &Path, r: &Ranking) -> Result<()> {
-    crate::output::write_atomically(path, |w| w.write_all(ranking_csv(r).as_bytes()))
+    crate::run::output::write_atomically(path, |w| w.write_all(ranking_csv(r).as_bytes()))
 }
 
 // ---------------------------------------------------------------------------
 // Running a ranking study
 
-/// How to run a ranking study: the engine's options ([`crate::engine::RunOptions`];
+/// How to run a ranking study: the engine's options ([`crate::run::RunOptions`];
 /// `samples` overrides the study's base rows or trajectories).
-pub use crate::engine::RunOptions;
+pub use crate::run::RunOptions;
 
 /// The stopping rule's course.
 #[derive(Clone, Debug, PartialEq)]
@@ -907,7 +907,7 @@ pub struct RunResult {
     pub summary_path: PathBuf,
     pub ranking_csv: PathBuf,
     /// The engine's account of the run (backend, resumption, …).
-    pub run: crate::engine::RunResult,
+    pub run: crate::run::RunResult,
 }
 
 /// A finished ranking run whose files are written but not yet in place:
@@ -1164,7 +1164,7 @@ impl RunHooks for RankingHooks<'_> {
         source: &PointSource,
         csv: &Path,
         summary: &mut Value,
-        _result: &crate::engine::RunResult,
+        _result: &crate::run::RunResult,
     ) -> Result<Vec<AtomicFile>> {
         if let PointSource::Saltelli(s) = source
             && s.stages.len() > 1
@@ -1212,7 +1212,7 @@ impl RankingHooks<'_> {
 /// `opts.out_dir`, and what `beside` makes of the finished run after them.
 /// `--resume` ([`RunOptions::resume`]) goes on from a checkpoint as for
 /// any study; a shard ([`RunOptions::shard`]) is run with
-/// [`crate::engine::run_study`] and ranked after [`merge_ranked`].
+/// [`crate::run::run_study`] and ranked after [`merge_ranked`].
 /// `progress(done, most)` is called on the calling thread after each chunk
 /// (`most`: the scenarios of the largest N).
 pub fn run_ranking(
@@ -1240,7 +1240,7 @@ pub fn run_ranking(
     }
     let t_start = Instant::now();
     let out = &opts.out_dir;
-    let (_, plan, _) = crate::engine::planned(study, opts)?;
+    let (_, plan, _) = crate::run::planned(study, opts)?;
     let most = plan.total();
     let created = !out.exists();
     std::fs::create_dir_all(out).map_err(|e| Error::io("cannot create directory", out, e))?;
@@ -1302,7 +1302,7 @@ pub fn run_ranking(
     })
 }
 
-/// After [`crate::shard::merge_shards`] of a ranking study's shards into
+/// After [`crate::run::shard::merge_shards`] of a ranking study's shards into
 /// `dir`: ranks the merged scenarios.csv as the unsharded run does, adds
 /// the ranking's keys to summary.json and writes ranking.csv. `None` (and
 /// nothing written) for the merge of an ordinary study.

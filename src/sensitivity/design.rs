@@ -6,7 +6,7 @@
 //! seed [`replicate_seed`]`(S, m)`, an independent Owen scramble (Philox
 //! keys differ), so replicate 0 is the unreplicated design.
 
-use crate::rng::Philox;
+use crate::sampling::rng::Philox;
 use crate::sampling::{PointSet, Sampler, SamplingError};
 
 use super::stream;

@@ -1,7 +1,7 @@
 //! Global sensitivity analysis: which factors drive an output, with honest
 //! confidence intervals.
 //!
-//! * [`crate::space`] (a module of its own, which study files share): the
+//! * [`crate::sampling::space`] (a module of its own, which study files share): the
 //!   factors (a `[vary]` table) and their groups.
 //! * [`design`]: the Saltelli design (blocks A, B, AB_g, optional BA_g on
 //!   one 2k-dimensional scrambled Sobol' sequence) and Morris trajectories;
@@ -70,7 +70,7 @@ impl Interval {
 }
 
 /// Philox streams (counter word 3) of this module, far above the sampler's
-/// [`crate::rng::stream`] numbers so that no two uses share a block.
+/// [`crate::sampling::rng::stream`] numbers so that no two uses share a block.
 pub mod stream {
     /// Morris: the base level of each factor (counter `[t, 0, d, ·]`).
     pub const MORRIS_LEVEL: u32 = 0x5341_0001;
@@ -94,7 +94,7 @@ pub(crate) struct Xoshiro256 {
 impl Xoshiro256 {
     /// The generator of resample `r` under `seed`.
     pub(crate) fn for_resample(seed: u64, r: u64) -> Self {
-        let philox = crate::rng::Philox::new(seed);
+        let philox = crate::sampling::rng::Philox::new(seed);
         let a = philox.block(r as u32, (r >> 32) as u32, 0, stream::BOOTSTRAP);
         let b = philox.block(r as u32, (r >> 32) as u32, 1, stream::BOOTSTRAP);
         let w = |x: [u32; 4], i: usize| (x[i] as u64) << 32 | x[i + 1] as u64;
@@ -275,7 +275,7 @@ pub fn student_t_quantile(p: f64, df: f64) -> f64 {
 
 /// The two-sided normal critical value of `level` (1.96 at 0.95).
 pub fn normal_critical(level: f64) -> f64 {
-    crate::dist::normal_quantile(0.5 + 0.5 * level)
+    crate::sampling::dist::normal_quantile(0.5 + 0.5 * level)
 }
 
 #[cfg(test)]

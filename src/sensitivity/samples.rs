@@ -27,10 +27,10 @@ use rayon::prelude::*;
 use super::design::{Block, MorrisDesign, SaltelliDesign};
 use super::morris::MorrisOutputs;
 use super::sobol::SaltelliOutputs;
-use crate::dist::Distribution;
 use crate::error::{Error, Result, did_you_mean};
 use crate::sampling::PointSet;
-use crate::space::Space;
+use crate::sampling::dist::Distribution;
+use crate::sampling::space::Space;
 
 /// The column whose value says whether a scenario is usable.
 pub const STATUS_COLUMN: &str = "status";

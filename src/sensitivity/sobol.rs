@@ -45,7 +45,7 @@ use super::design::{SaltelliDesign, replicate_seed};
 use super::{
     AnalysisError, Interval, Xoshiro256, mean_sd, percentile_interval, student_t_quantile,
 };
-use crate::space::Space;
+use crate::sampling::space::Space;
 
 /// The outputs of one Saltelli design for one output, by base row: row `i`
 /// holds base index `base[i]`'s outputs in slot order A, B, AB_1..AB_G,

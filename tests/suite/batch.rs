@@ -5,10 +5,12 @@
 //! split a call into several batches, short last batches, lanes that stop
 //! early (shorter runs, unstable or non-finite states) and tabulated inputs.
 
-use chairsim::model::outcome::{CRASH_OUTPUTS, STATUS_NONFINITE, STATUS_UNSTABLE};
-use chairsim::model::{BATCH_LANES, BatchReal, CrashOutcome, Tables, simulate, simulate_batch};
 use chairsim::models::Crash;
-use chairsim::params::CrashParams;
+use chairsim::models::crash::outcome::{CRASH_OUTPUTS, STATUS_NONFINITE, STATUS_UNSTABLE};
+use chairsim::models::crash::params::CrashParams;
+use chairsim::models::crash::{
+    BATCH_LANES, BatchReal, CrashOutcome, Tables, simulate, simulate_batch,
+};
 use chairsim::study::Study;
 use std::path::Path;
 

@@ -10,9 +10,9 @@
 
 use std::process::Output;
 
-use chairsim::gpu::CrashKernel;
-use chairsim::model::Tables;
-use chairsim::params::CrashParams;
+use chairsim::models::crash::Tables;
+use chairsim::models::crash::gpu::CrashKernel;
+use chairsim::models::crash::params::CrashParams;
 use serde_json::Value;
 
 use crate::harness::cli::Sandbox;

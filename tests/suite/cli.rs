@@ -8,8 +8,8 @@ use std::path::Path;
 
 use predicates::prelude::*;
 
-use chairsim::model::{CRASH_OUTPUTS, TRACE_COLUMNS};
-use chairsim::params;
+use chairsim::models::crash::params;
+use chairsim::models::crash::{CRASH_OUTPUTS, TRACE_COLUMNS};
 use chairsim::registry::OutputKind;
 
 use crate::harness::cli::{Sandbox, files_in};
@@ -114,7 +114,9 @@ fn params_lists_every_registry_name() {
         .iter()
         .map(|p| p["name"].as_str().unwrap())
         .collect();
-    let expected: Vec<&str> = chairsim::ride::ride_param_specs().map(|s| s.name).collect();
+    let expected: Vec<&str> = chairsim::models::ride::ride_param_specs()
+        .map(|s| s.name)
+        .collect();
     assert_eq!(names, expected);
     assert!(names.contains(&"speed_mps") && names.contains(&"profile_file"));
 }

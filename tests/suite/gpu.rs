@@ -4,7 +4,7 @@
 //!   host-shared struct's member names, offsets and size must equal the
 //!   `#[repr(C)]` Rust type's; the WGSL constants must equal Rust's.
 //! * Streams: Philox4x32-10 on the device against Random123's known answers
-//!   and against `chairsim::rng`.
+//!   and against `chairsim::sampling::rng`.
 //! * Steps: the device's state after N steps against the CPU `step`.
 //! * Scenarios: GPU outcomes against the CPU engine at f32, per scenario,
 //!   on `studies/rail-reference.toml` and on variants that reach the other
@@ -24,18 +24,20 @@ use std::mem::{offset_of, size_of};
 use std::path::Path;
 
 use chairsim::gpu::shaders::{self, RustValue};
-use chairsim::gpu::{
-    CrashGlobals, CrashKernel, CrashProgress, Dispatch, PhiloxJob, PhiloxResult, Run, TRACKER_WORDS,
-};
-use chairsim::injury::HeadInjury;
-use chairsim::model::dynamics::{self, CrashState};
-use chairsim::model::geometry::Setup;
-use chairsim::model::outcome::{CRASH_OUTPUTS, CrashOutcome};
-use chairsim::model::{Tables, simulate};
+use chairsim::gpu::{Dispatch, PhiloxJob, PhiloxResult, Run};
 use chairsim::models::Crash;
-use chairsim::params::{self, CRASH_PARAMS, CrashParams};
+use chairsim::models::KERNELS;
+use chairsim::models::crash::dynamics::{self, CrashState};
+use chairsim::models::crash::geometry::Setup;
+use chairsim::models::crash::gpu::{
+    self as crash_gpu, CrashGlobals, CrashKernel, CrashProgress, TRACKER_WORDS,
+};
+use chairsim::models::crash::injury::HeadInjury;
+use chairsim::models::crash::outcome::{CRASH_OUTPUTS, CrashOutcome};
+use chairsim::models::crash::params::{self, CRASH_PARAMS, CrashParams};
+use chairsim::models::crash::{Tables, simulate};
 use chairsim::registry::OutputKind;
-use chairsim::rng;
+use chairsim::sampling::rng;
 use chairsim::study::Study;
 
 use crate::harness::agreement::{self, Agreement, print_table};
@@ -49,7 +51,7 @@ use crate::harness::wgsl::{
 // Layout: naga reflection of the WGSL against the Rust types.
 
 fn crash_module() -> naga::Module {
-    parse(&shaders::crash_source())
+    parse(&crash_gpu::source())
 }
 
 #[test]
@@ -226,7 +228,7 @@ fn head_injury_mirrors_the_rust_layout() {
 }
 
 fn geometry_ring_len() -> usize {
-    chairsim::injury::INJURY_RING_LEN
+    chairsim::models::crash::injury::INJURY_RING_LEN
 }
 
 /// Every `const` of every WGSL file of every kernel has its Rust value in
@@ -234,7 +236,7 @@ fn geometry_ring_len() -> usize {
 /// new WGSL constant without a Rust counterpart fails here.
 #[test]
 fn wgsl_constants_equal_the_rust_constants() {
-    for (kernel, files) in shaders::KERNELS {
+    for (kernel, files) in KERNELS {
         let wrong = constant_mismatches(files);
         assert!(wrong.is_empty(), "{kernel} kernel:\n{}", wrong.join("\n"));
     }
@@ -303,7 +305,7 @@ fn the_constants_check_finds_what_differs() {
 #[test]
 fn every_wgsl_file_is_in_a_kernel_and_has_a_rust_twin() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let listed: Vec<&str> = shaders::KERNELS
+    let listed: Vec<&str> = KERNELS
         .iter()
         .flat_map(|(_, files)| files.iter())
         .map(|f| f.name)
@@ -317,7 +319,7 @@ fn every_wgsl_file_is_in_a_kernel_and_has_a_rust_twin() {
             );
         }
     }
-    for (_, files) in shaders::KERNELS {
+    for (_, files) in KERNELS {
         for f in *files {
             assert!(
                 root.join(f.twin).is_file(),
@@ -331,7 +333,7 @@ fn every_wgsl_file_is_in_a_kernel_and_has_a_rust_twin() {
 
 #[test]
 fn every_kernel_validates() {
-    for (what, files) in shaders::KERNELS {
+    for (what, files) in KERNELS {
         let source = shaders::module_source(files);
         wgsl::validate(what, &source, &parse(&source));
     }
@@ -797,7 +799,7 @@ fn the_cli_runs_a_study_on_the_gpu_and_records_the_adapter() {
 
 #[test]
 fn under_auto_a_lost_device_hands_the_run_to_the_cpu() {
-    use chairsim::engine::{Backend, Engine, Precision, RunOptions, run_study_on};
+    use chairsim::run::{Backend, Engine, Precision, RunOptions, run_study_on};
     let Some(gpu) = own_gpu() else {
         return;
     };
@@ -844,8 +846,8 @@ fn under_auto_a_lost_device_hands_the_run_to_the_cpu() {
 /// of the outputs, and the manifest says which engine ran it.
 #[test]
 fn ranking_studies_run_on_the_gpu() {
-    use chairsim::engine::{Backend, Precision};
     use chairsim::ranking::RunOptions;
+    use chairsim::run::{Backend, Precision};
     let Some((gpu, _, _)) = device() else {
         return;
     };
@@ -904,8 +906,8 @@ obstacle_distance_m = { dist = "uniform", min = 0.2, max = 0.4 }
 /// of a run in one batch: same scenarios, same order, same values.
 #[test]
 fn pipelined_device_batches_write_the_rows_of_one_batch() {
-    use chairsim::engine::{Backend, Engine, Precision, RunOptions, run_study_on};
-    use chairsim::fold::Layout;
+    use chairsim::run::fold::Layout;
+    use chairsim::run::{Backend, Engine, Precision, RunOptions, run_study_on};
     let Some(_) = device() else {
         return;
     };
@@ -942,9 +944,9 @@ fn pipelined_device_batches_write_the_rows_of_one_batch() {
 /// GPU run gives them too.
 #[test]
 fn ranking_shards_and_resume_on_the_gpu_give_the_unsharded_run() {
-    use chairsim::engine::{Backend, Precision, RunOptions};
-    use chairsim::fold::Layout;
-    use chairsim::shard::{Shard, merge_shards};
+    use chairsim::run::fold::Layout;
+    use chairsim::run::shard::{Shard, merge_shards};
+    use chairsim::run::{Backend, Precision, RunOptions};
     use std::panic::{AssertUnwindSafe, catch_unwind};
     let Some(_) = device() else {
         return;
@@ -981,7 +983,7 @@ obstacle_distance_m = { dist = "uniform", min = 0.2, max = 0.4 }
     };
     fn quiet(
         _: &chairsim::ranking::Finished<'_>,
-    ) -> chairsim::error::Result<Vec<chairsim::output::AtomicFile>> {
+    ) -> chairsim::error::Result<Vec<chairsim::run::output::AtomicFile>> {
         Ok(Vec::new())
     }
     let w =
@@ -990,7 +992,7 @@ obstacle_distance_m = { dist = "uniform", min = 0.2, max = 0.4 }
     let mut dirs = Vec::new();
     for i in 0..3 {
         let o = opts(&format!("s{i}"), Some(Shard { index: i, count: 3 }));
-        let r = chairsim::engine::run_study(&study, &o, &|_| {}).unwrap();
+        let r = chairsim::run::run_study(&study, &o, &|_| {}).unwrap();
         assert_eq!(r.backend, "gpu");
         dirs.push(o.out_dir);
     }

@@ -8,9 +8,9 @@
 
 use std::path::Path;
 
-use chairsim::engine::{self, Precision, RunOptions};
 use chairsim::models::Ride;
-use chairsim::ride::{self, RIDE_OUTPUTS, RIDE_TRACE_COLUMNS};
+use chairsim::models::ride::{self, RIDE_OUTPUTS, RIDE_TRACE_COLUMNS};
+use chairsim::run::{self, Precision, RunOptions};
 use chairsim::study::{ModelKind, Study};
 
 use crate::harness::agreement::for_each_cell;
@@ -42,14 +42,14 @@ obstacle_side = {{ dist = "choice", values = ["both", "left"] }}
     )
 }
 
-fn run(study: &Study, dir: &Path, threads: usize, precision: Precision) -> engine::RunResult {
+fn run(study: &Study, dir: &Path, threads: usize, precision: Precision) -> run::RunResult {
     let opts = RunOptions {
         out_dir: dir.to_path_buf(),
         threads: Some(threads),
         precision,
         ..Default::default()
     };
-    engine::run_study(study, &opts, &|_| {}).unwrap()
+    run::run_study(study, &opts, &|_| {}).unwrap()
 }
 
 /// Every output of every scenario is what `ride::simulate` gives for the
@@ -96,7 +96,7 @@ fn the_engine_runs_the_ride_model_scenario_by_scenario() {
         let values = ride::simulate::<f64>(&p, study.tables::<Ride>()).values();
         for (k, (spec, v)) in RIDE_OUTPUTS.iter().zip(values).enumerate() {
             let text = cells[1 + study.dims() + k];
-            let want = chairsim::engine::output_json(spec, v);
+            let want = chairsim::run::output_json(spec, v);
             let got = match want {
                 serde_json::Value::Number(_) => {
                     serde_json::Value::from(text.parse::<f64>().unwrap())

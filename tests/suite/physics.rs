@@ -3,11 +3,11 @@
 //! Each test states the physics it checks; tolerances are derived from the
 //! model's known approximations, not widened to pass.
 
-use chairsim::model::dynamics::{CrashState, StepReport, mechanical_energy, step};
-use chairsim::model::geometry::Setup;
-use chairsim::model::pulse::G;
-use chairsim::model::{CrashOutcome, Tables, run_setup, simulate};
-use chairsim::params::CrashParams;
+use chairsim::models::crash::dynamics::{CrashState, StepReport, mechanical_energy, step};
+use chairsim::models::crash::geometry::Setup;
+use chairsim::models::crash::params::CrashParams;
+use chairsim::models::crash::pulse::G;
+use chairsim::models::crash::{CrashOutcome, Tables, run_setup, simulate};
 
 use crate::harness::crash::params;
 
@@ -547,7 +547,7 @@ fn occupant_cg(s: &Setup<f64>, st: &CrashState<f64>) -> (f64, f64) {
     let q = &st.occ_q;
     let hip = (q[0], q[1]);
     let add = |a: (f64, f64), b: (f64, f64)| (a.0 + b.0, a.1 + b.1);
-    let v = |p: chairsim::model::vec2::V2<f64>| (p.x, p.z);
+    let v = |p: chairsim::num::vec2::V2<f64>| (p.x, p.z);
     let pelvis = add(hip, rot(v(s.cg[0]), q[2]));
     let torso = add(hip, rot(v(s.cg[1]), q[3]));
     let head = add(add(hip, rot(v(s.neck), q[3])), rot(v(s.cg[2]), q[4]));

@@ -5,9 +5,9 @@
 
 use std::path::Path;
 
-use chairsim::engine::{self, Precision};
 use chairsim::ranking::{self, Method, RunOptions};
 use chairsim::report::run_ranking_with_report;
+use chairsim::run::{self, Precision};
 use chairsim::study::Study;
 
 use crate::harness::cli::{chairsim, root};
@@ -298,12 +298,12 @@ fn ordinary_runs_rank_by_prcc_and_src_and_get_a_report_without_ranking() {
         + "mu_wheel_floor = { dist = \"uniform\", min = 0.2, max = 0.9 }\n";
     let s = study(&text);
     let dir = tempfile::tempdir().unwrap();
-    let o = engine::RunOptions {
+    let o = run::RunOptions {
         out_dir: dir.path().to_path_buf(),
         threads: Some(2),
         ..Default::default()
     };
-    engine::run_study(&s, &o, &|_| {}).unwrap();
+    run::run_study(&s, &o, &|_| {}).unwrap();
     chairsim::report::write_report(dir.path(), None).unwrap();
     check_report(dir.path(), false);
     for method in [Method::Prcc, Method::Src] {

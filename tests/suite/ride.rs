@@ -6,16 +6,16 @@
 
 use chairsim::comfort::iso2631::comfort_class;
 use chairsim::comfort::{Annoyance, Weighting, WeightingFilter};
-use chairsim::ride::dynamics::{RideState, mechanical_energy, step};
-use chairsim::ride::filter::StreamingWeighting;
-use chairsim::ride::outcome::{STATUS_NO_PROFILE, STATUS_OK, comfort_code};
-use chairsim::ride::params::{
+use chairsim::models::ride::dynamics::{RideState, mechanical_energy, step};
+use chairsim::models::ride::filter::StreamingWeighting;
+use chairsim::models::ride::outcome::{STATUS_NO_PROFILE, STATUS_OK, comfort_code};
+use chairsim::models::ride::params::{
     PROFILE_COMBINED, PROFILE_DITCH, PROFILE_FILE, PROFILE_FLAT, PROFILE_STEP, SIDE_LEFT,
     SIDE_RIGHT,
 };
-use chairsim::ride::profile::{builtin_track, envelope};
-use chairsim::ride::setup::*;
-use chairsim::ride::*;
+use chairsim::models::ride::profile::{builtin_track, envelope};
+use chairsim::models::ride::setup::*;
+use chairsim::models::ride::*;
 
 fn none() -> RideTables<f64> {
     RideTables::default()
@@ -502,7 +502,7 @@ fn streaming_weighting_matches_the_record_filter() {
     for w in [Weighting::Wk, Weighting::Wd] {
         let reference = WeightingFilter::new(w, fs).unwrap().apply(&signal);
         let f = StreamingWeighting::new(w, fs).unwrap();
-        let mut state = [0.0; chairsim::ride::filter::FILTER_STATE];
+        let mut state = [0.0; chairsim::models::ride::filter::FILTER_STATE];
         for (x, y) in signal.iter().zip(&reference) {
             assert!((f.push(&mut state, *x) - y).abs() < 1e-12);
         }

@@ -23,21 +23,22 @@
 use std::mem::{offset_of, size_of};
 
 use chairsim::comfort::ComfortClass;
-use chairsim::gpu::{
-    Dispatch, GpuLimits, GpuPolyline, GpuRideSetup, GpuWheel, RIDE_TRACKER_WORDS, RideGlobals,
-    RideKernel, RideProgress, Run, shaders,
+use chairsim::gpu::{Dispatch, Run};
+use chairsim::models::ride::dynamics::RideState;
+use chairsim::models::ride::filter::StreamingWeighting;
+use chairsim::models::ride::gpu::{
+    self as ride_gpu, GpuLimits, GpuPolyline, GpuRideSetup, GpuWheel, RIDE_TRACKER_WORDS,
+    RideGlobals, RideKernel, RideProgress,
 };
-use chairsim::registry::{Kind, OutputKind};
-use chairsim::ride::dynamics::RideState;
-use chairsim::ride::filter::StreamingWeighting;
-use chairsim::ride::outcome::{self, RIDE_OUTPUTS, RideOutcome};
-use chairsim::ride::params::{
+use chairsim::models::ride::outcome::{self, RIDE_OUTPUTS, RideOutcome};
+use chairsim::models::ride::params::{
     ACCEL_STRAPDOWN, PROFILE_COMBINED, PROFILE_DITCH, PROFILE_FILE, PROFILE_STEP, SIDE_LEFT,
 };
-use chairsim::ride::profile::builtin_track;
-use chairsim::ride::setup::{PointJ, RideSetup};
-use chairsim::ride::{Limits, RIDE_PARAMS, RideParams, RideTables, limits, simulate};
-use chairsim::rng::Philox;
+use chairsim::models::ride::profile::builtin_track;
+use chairsim::models::ride::setup::{PointJ, RideSetup};
+use chairsim::models::ride::{Limits, RIDE_PARAMS, RideParams, RideTables, limits, simulate};
+use chairsim::registry::{Kind, OutputKind};
+use chairsim::sampling::rng::Philox;
 
 use crate::harness::agreement::{self, Agreement, print_table};
 use crate::harness::gpu::ride_device as device;
@@ -49,12 +50,12 @@ use crate::harness::wgsl::{
 // Layout: naga reflection of the WGSL against the Rust types.
 
 fn ride_module() -> naga::Module {
-    parse(&shaders::ride_source())
+    parse(&ride_gpu::source())
 }
 
 /// The default scenario's f32 set-up and limits.
 fn default_setup() -> (RideSetup<f32>, Limits) {
-    chairsim::ride::scenario_setup(
+    chairsim::models::ride::scenario_setup(
         &RideParams::defaults().cast::<f32>(),
         &RideTables::<f32>::default(),
     )
@@ -62,11 +63,11 @@ fn default_setup() -> (RideSetup<f32>, Limits) {
 
 #[test]
 fn the_ride_kernel_parses_and_validates() {
-    let source = shaders::ride_source();
+    let source = ride_gpu::source();
     wgsl::validate("ride", &source, &parse(&source));
     // Every file of the kernel is in the module, in order.
     let mut at = 0;
-    for f in shaders::RIDE_FILES {
+    for f in ride_gpu::FILES {
         let header = format!("// ---- shaders/{} ----", f.name);
         at += source[at..].find(&header).expect(f.name);
     }

@@ -3,11 +3,11 @@
 //! securement ordering, facing, secondary-collision kinematics, tabulated
 //! inputs, and the f32 engine against the f64 reference.
 
-use chairsim::model::dynamics::{C_PLATE_EDGE_SOLE, C_PLATE_HEEL};
-use chairsim::model::geometry::Setup;
-use chairsim::model::outcome::CONTACT_PARTS;
-use chairsim::model::pulse::G;
-use chairsim::model::{CrashOutcome, Tables, run_setup, simulate};
+use chairsim::models::crash::dynamics::{C_PLATE_EDGE_SOLE, C_PLATE_HEEL};
+use chairsim::models::crash::geometry::Setup;
+use chairsim::models::crash::outcome::CONTACT_PARTS;
+use chairsim::models::crash::pulse::G;
+use chairsim::models::crash::{CrashOutcome, Tables, run_setup, simulate};
 
 use crate::harness::crash::params;
 

@@ -9,8 +9,9 @@
 use std::f64::consts::PI;
 use std::path::Path;
 
-use chairsim::dist::Distribution;
-use chairsim::rng::Philox;
+use chairsim::sampling::dist::Distribution;
+use chairsim::sampling::rng::Philox;
+use chairsim::sampling::space::{Factor, Space};
 use chairsim::sampling::{PointSet, Sampler};
 use chairsim::sensitivity::design::{MorrisDesign, SaltelliDesign};
 use chairsim::sensitivity::morris::{MorrisOutputs, morris_indices};
@@ -22,7 +23,6 @@ use chairsim::sensitivity::sobol::{
 use chairsim::sensitivity::testfn::{
     g_function, g_function_indices, g_function_morris_mu_star, ishigami, ishigami_indices,
 };
-use chairsim::space::{Factor, Space};
 
 use crate::harness::cli::Sandbox;
 
@@ -436,7 +436,7 @@ fn src_and_prcc_recover_a_linear_model() {
                 x[d].push(xd);
                 v += b[d] * xd;
             }
-            y.push(v + chairsim::dist::normal_quantile(philox.uniform(7, i, 0)) * noise);
+            y.push(v + chairsim::sampling::dist::normal_quantile(philox.uniform(7, i, 0)) * noise);
         }
         let s = src(&x, &y, 0.95).unwrap();
         let p = prcc(&x, &y, 0.95).unwrap();

@@ -17,9 +17,9 @@ use std::time::{Duration, Instant};
 use predicates::prelude::*;
 use serde_json::Value;
 
-use chairsim::engine::{self, RunOptions, RunResult};
-use chairsim::fold::Layout;
-use chairsim::shard::{Shard, merge_shards};
+use chairsim::run::fold::Layout;
+use chairsim::run::shard::{Shard, merge_shards};
+use chairsim::run::{self, RunOptions, RunResult};
 use chairsim::study::Study;
 
 use crate::harness::cli::{cmd_in as cli, command_in, files_in as names};
@@ -69,7 +69,7 @@ fn opts(dir: &Path, shard: Option<Shard>, threads: usize) -> RunOptions {
 }
 
 fn run(study: &Study, o: &RunOptions) -> RunResult {
-    engine::run_study(study, o, &|_| {}).unwrap()
+    run::run_study(study, o, &|_| {}).unwrap()
 }
 
 fn shard(index: u64, count: u64) -> Option<Shard> {
@@ -317,7 +317,7 @@ fn merge_names_what_does_not_belong() {
         "f32",
         &s,
         RunOptions {
-            precision: engine::Precision::F32,
+            precision: run::Precision::F32,
             ..opts(&p("x"), shard(1, 3), 2)
         },
     );
@@ -377,7 +377,7 @@ fn interrupted(st: &Study, o: &RunOptions, stop_after: u64) {
         ..o.clone()
     };
     let r = catch_unwind(AssertUnwindSafe(|| {
-        engine::run_study(st, &o, &|done| {
+        run::run_study(st, &o, &|done| {
             if done >= stop_after {
                 panic!("interrupted at {done} (the test's stand-in for a kill)");
             }
@@ -455,7 +455,7 @@ fn a_resume_of_another_run_is_refused_and_the_checkpoint_kept() {
     interrupted(&s, &opts(&d, None, 2), 48);
     let before = names(&d);
     let refuse = |st: &Study, o: RunOptions, needle: &str| {
-        let e = engine::run_study(st, &o, &|_| {}).unwrap_err();
+        let e = run::run_study(st, &o, &|_| {}).unwrap_err();
         assert!(e.is_input(), "{e}");
         let t = e.to_string();
         assert!(t.contains("another run") && t.contains(needle), "{t}");
@@ -487,7 +487,7 @@ fn a_resume_of_another_run_is_refused_and_the_checkpoint_kept() {
         "samples",
     );
     // Nothing to resume in a fresh directory.
-    let e = engine::run_study(
+    let e = run::run_study(
         &s,
         &RunOptions {
             resume: true,

@@ -1,6 +1,6 @@
 //! Crash-model scenarios for the tests.
 
-use chairsim::params::CrashParams;
+use chairsim::models::crash::params::CrashParams;
 
 /// The default scenario with `overrides` (registry names and values).
 pub fn params(overrides: &[(&str, f64)]) -> CrashParams<f64> {

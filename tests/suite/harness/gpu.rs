@@ -9,7 +9,9 @@
 
 use std::sync::OnceLock;
 
-use chairsim::gpu::{CrashKernel, Gpu, PhiloxKernel, RideKernel};
+use chairsim::gpu::{Gpu, PhiloxKernel};
+use chairsim::models::crash::gpu::CrashKernel;
+use chairsim::models::ride::gpu::RideKernel;
 
 /// Whether this is CI, where a missing adapter is a failure, not a skip.
 pub fn in_ci() -> bool {

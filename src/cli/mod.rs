@@ -1,0 +1,1234 @@
+//! Command-line interface (docs/brief.md §5): argument definitions and the four
+//! subcommands. Everything the commands compute lives in the library; this
+//! module only turns arguments into library calls and results into text.
+//!
+//! Output discipline: results (`simulate` JSON, `params`, `bench`) go to
+//! stdout; progress and the human summary of `run` go to stderr.
+
+mod comfort;
+mod rank;
+mod sa;
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use serde_json::{Value, json};
+
+use chairsim::models::crash::params;
+use chairsim::models::crash::{self, CRASH_OUTPUTS, TRACE_COLUMNS};
+use chairsim::models::{Crash, Ride};
+use chairsim::registry::{Kind, OutputSpec, ParamSpec};
+use chairsim::run::output::write_atomically;
+use chairsim::run::{self, Precision, RunOptions};
+use chairsim::study::{ModelKind as StudyModel, Study};
+
+/// Monte Carlo crash simulation of wheelchair occupants in rail vehicles.
+///
+/// A study file (TOML: [study], [fixed], [vary]) sets and varies the model
+/// parameters; `chairsim params` lists them. Exit status: 0 on success, 2 on
+/// bad input (the message names the file, the field and the allowed values),
+/// 1 on any other failure.
+#[derive(Debug, Parser)]
+#[command(name = "chairsim", version, propagate_version = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a study: writes DIR/scenarios.csv and DIR/summary.json.
+    ///
+    /// scenarios.csv has one row per scenario: its index, every varied input
+    /// and every selected output. summary.json holds, per output, the mean,
+    /// sd and percentiles 5/50/95/99 (probabilities for true/false outputs,
+    /// counts for labels), the status counts, the varied and fixed inputs
+    /// (with how many scenarios had a value clamped into its valid range)
+    /// and the run manifest. Both files appear only when the whole run has
+    /// succeeded. Warnings, progress and a short summary go to stderr.
+    Run(RunArgs),
+    /// Simulate one scenario at the study's nominal values; prints the outputs as JSON.
+    ///
+    /// The scenario takes the study's fixed values, each varied parameter at
+    /// its distribution's median, and the --set overrides; without a study,
+    /// every parameter at its default. The outputs go to stdout as one JSON
+    /// object; warnings to stderr.
+    Simulate(SimulateArgs),
+    /// List every model parameter: name, unit, default, ranges, meaning.
+    ///
+    /// `valid` is the hard range (a study outside it is rejected); `typical`
+    /// is the range a study would normally sample.
+    Params(ParamsArgs),
+    /// Measure engine throughput on the built-in rail reference study.
+    ///
+    /// Times the CPU engine on one thread and on all threads, and with
+    /// --backend gpu|auto the WGSL engine (one warm-up run, then --repeat
+    /// timed runs each); reports scenarios/s and scenario-steps/s, median and
+    /// range, wall time, and for the GPU the adapter, the first-run shader
+    /// compile time and the compute passes' device time (timestamp queries,
+    /// where the adapter has them), with warnings when a measurement looks
+    /// unreliable or the adapter is a CPU. Writes no files.
+    Bench(BenchArgs),
+    /// Ride comfort (ISO 2631-1, Luo et al.): weigh a signal CSV, annoyance rates.
+    Comfort(comfort::ComfortArgs),
+    /// Global sensitivity analysis: sample designs, analyse any model's outputs.
+    Sa(sa::SaArgs),
+    /// Merge the directories of a run's shards (`run --shard I/N`) into one run.
+    ///
+    /// Writes OUT/scenarios.csv, byte for byte the file the unsharded run
+    /// writes, and OUT/summary.json, whose summary, clamp counts and step
+    /// count are the unsharded run's bit for bit (the manifest sums the
+    /// shards' wall times and lists them under `merged_from`), then
+    /// OUT/report.html. The shards may be given in any order but must be of
+    /// one run (same study, samples, seed, precision, engine, shard count)
+    /// and hold each index exactly once; otherwise the message names the
+    /// directory and what is wrong, exit status 2, and nothing is written.
+    Merge(MergeArgs),
+    /// Rank the factors of a finished run: writes DIR/ranking.csv and DIR/report.html.
+    ///
+    /// Recomputes the ranking from DIR/scenarios.csv and DIR/summary.json:
+    /// sobol for runs of sampler = "saltelli", morris for "morris", prcc or
+    /// src for any run. The run's own method writes ranking.csv (the same
+    /// bytes `run` wrote), another method ranking-<method>.csv.
+    Rank(rank::RankArgs),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Backend {
+    /// The GPU with --precision f32 and a hardware adapter, else the CPU.
+    Auto,
+    /// The multi-threaded CPU engine.
+    Cpu,
+    /// The WGSL engine on the GPU (needs --precision f32).
+    Gpu,
+}
+
+impl From<Backend> for run::Backend {
+    fn from(b: Backend) -> Self {
+        match b {
+            Backend::Auto => run::Backend::Auto,
+            Backend::Cpu => run::Backend::Cpu,
+            Backend::Gpu => run::Backend::Gpu,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PrecisionArg {
+    /// Double precision (the reference).
+    F64,
+    /// Single precision (what the GPU kernel runs).
+    F32,
+}
+
+impl From<PrecisionArg> for Precision {
+    fn from(p: PrecisionArg) -> Self {
+        match p {
+            PrecisionArg::F64 => Precision::F64,
+            PrecisionArg::F32 => Precision::F32,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ModelArg {
+    /// The crash model.
+    Crash,
+    /// The ride model (after Luo et al., `model = "ride"` in studies).
+    Ride,
+}
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// The study file (TOML).
+    pub study: PathBuf,
+    /// Directory for scenarios.csv and summary.json, created if missing;
+    /// existing files there are replaced [default: results/<study name>].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Which engine runs the scenarios.
+    #[arg(long, value_enum, default_value_t = Backend::Auto)]
+    pub backend: Backend,
+    /// Number of scenarios (overrides the study's `samples`).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub samples: Option<u64>,
+    /// Sampler seed (overrides the study's `seed`).
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// Floating-point precision of the simulation.
+    #[arg(long, value_enum, default_value_t = PrecisionArg::F64)]
+    pub precision: PrecisionArg,
+    /// Worker threads [default: one per core].
+    #[arg(long, value_name = "N", value_parser = threads_parser())]
+    pub threads: Option<usize>,
+    /// Run only slice I of N (0-based, 0 <= I < N) of the study's scenarios:
+    /// whole blocks of 65 536, so N is at most the number of blocks. The
+    /// directory [default: results/<study name>/shard-I-of-N] also gets
+    /// shard.jsonl, and `chairsim merge` joins the N directories into
+    /// exactly the unsharded run's files. Not for saltelli/morris studies.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<chairsim::run::shard::Shard>,
+    /// Continue the interrupted run in the output directory from its last
+    /// checkpoint (written about once a second), with the same study and
+    /// options: the files come out as an uninterrupted run's. Without
+    /// --resume, a checkpoint left there is ignored and overwritten and the
+    /// run starts from scratch. Not for saltelli/morris studies.
+    #[arg(long)]
+    pub resume: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The shard directories (each written by `run --shard I/N`).
+    #[arg(required = true, value_name = "DIR")]
+    pub dirs: Vec<PathBuf>,
+    /// Directory for the merged scenarios.csv and summary.json (created if
+    /// missing; not one of the shard directories).
+    #[arg(long, value_name = "OUT")]
+    pub out: PathBuf,
+}
+
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// A study file whose fixed values to use (varied parameters at their
+    /// distribution's median); without one, every parameter at its default.
+    pub study: Option<PathBuf>,
+    /// Set a parameter, in the units of `chairsim params` (repeatable), e.g.
+    /// --set mu_seat=0.3 --set obstacle=bulkhead; fixes it if the study varies it.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Write the time history as CSV: time from the pulse onset (s), every
+    /// degree of freedom, contact forces, head acceleration.
+    #[arg(long, value_name = "FILE.csv")]
+    pub trace: Option<PathBuf>,
+    /// Plot the time history as SVG, one panel per unit.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    /// Record a --trace / --plot row every N integration steps (of dt_ms each).
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = threads_parser())]
+    pub trace_every: usize,
+    /// Without a study: which model's defaults to simulate.
+    #[arg(long, value_enum, conflicts_with = "study")]
+    pub model: Option<ModelArg>,
+}
+
+#[derive(Debug, Args)]
+pub struct ParamsArgs {
+    /// Which model's parameters to list.
+    #[arg(long, value_enum, default_value_t = ModelArg::Crash)]
+    pub model: ModelArg,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// Scenarios per timed run.
+    #[arg(long, value_name = "N", default_value_t = 256, value_parser = clap::value_parser!(u64).range(1..))]
+    pub scenarios: u64,
+    /// Timed runs per configuration (after one warm-up run).
+    #[arg(long, value_name = "R", default_value_t = 3, value_parser = threads_parser())]
+    pub repeat: usize,
+    /// Floating-point precision of the simulation.
+    #[arg(long, value_enum, default_value_t = PrecisionArg::F64)]
+    pub precision: PrecisionArg,
+    /// gpu: also time the WGSL engine (needs --precision f32); auto: also
+    /// time it where it starts (any adapter), else say why not.
+    #[arg(long, value_enum, default_value_t = Backend::Cpu)]
+    pub backend: Backend,
+    /// The machine's f32 peak, GFLOP/s, for the fraction of peak (default:
+    /// cores × SIMD lanes × 2 FMA units × 2 × the clock in /proc/cpuinfo).
+    #[arg(long, value_name = "GFLOPS", value_parser = positive_f64)]
+    pub peak_gflops: Option<f64>,
+}
+
+fn positive_f64(s: &str) -> std::result::Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("expected a positive number, got \"{s}\"")),
+    }
+}
+
+fn threads_parser() -> clap::builder::RangedU64ValueParser<usize> {
+    clap::builder::RangedU64ValueParser::<usize>::new().range(1..)
+}
+
+/// Runs the parsed command.
+pub fn run(cli: Cli) -> Result<ExitCode> {
+    match cli.command {
+        Command::Run(a) => run_cmd(a),
+        Command::Merge(a) => merge_cmd(a),
+        Command::Simulate(a) => simulate_cmd(a),
+        Command::Params(a) => params_cmd(a),
+        Command::Bench(a) => bench_cmd(a),
+        Command::Comfort(a) => comfort::run(a),
+        Command::Sa(a) => sa::run(a),
+        Command::Rank(a) => rank::rank_cmd(a),
+    }
+}
+
+/// The study's warnings, one line each on stderr.
+fn print_warnings(study: &Study) {
+    for w in &study.warnings {
+        eprintln!("warning: {w}");
+    }
+}
+
+// ---------------------------------------------------------------------------
+// run
+
+fn run_cmd(args: RunArgs) -> Result<ExitCode> {
+    let study = Study::from_file(&args.study)?;
+    print_warnings(&study);
+    let out_dir = args.out.unwrap_or_else(|| {
+        let dir = Path::new("results").join(&study.name);
+        match args.shard {
+            Some(s) => dir.join(format!("shard-{}-of-{}", s.index, s.count)),
+            None => dir,
+        }
+    });
+    let opts = RunOptions {
+        out_dir,
+        samples: args.samples,
+        seed: args.seed,
+        precision: args.precision.into(),
+        threads: args.threads,
+        backend: args.backend.into(),
+        shard: args.shard,
+        resume: args.resume,
+        ..Default::default()
+    };
+    if study.is_ranking() && opts.shard.is_none() {
+        // Ranked when it is finished (a shard: after `merge`).
+        return rank::run_cmd(&study, &opts);
+    }
+    let (_, _, range) = run::planned(&study, &opts)?;
+    let bar = if std::io::stderr().is_terminal() {
+        let bar = indicatif::ProgressBar::new(range.end - range.start);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} {prefix} [{elapsed_precise}] {wide_bar} {pos}/{len} scenarios ({per_sec}, eta {eta})",
+            )
+            .expect("valid template"),
+        );
+        bar.set_prefix(study.name.clone());
+        // Progress moves per chunk of scenarios; the tick keeps the clock going.
+        bar.enable_steady_tick(std::time::Duration::from_millis(200));
+        bar
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let result = run::run_study(&study, &opts, &|done| bar.set_position(done));
+    bar.finish_and_clear();
+    let r = result?;
+    let mut err = std::io::stderr().lock();
+    let _ = write_run_summary(&mut err, &study, &opts, &r);
+    if r.shard.is_none() {
+        // A shard's report would show a slice; `merge` writes the whole one.
+        rank::report_after_run(&opts.out_dir);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+// ---------------------------------------------------------------------------
+// merge
+
+fn merge_cmd(args: MergeArgs) -> Result<ExitCode> {
+    let t0 = std::time::Instant::now();
+    let r = chairsim::run::shard::merge_shards(&args.dirs, &args.out)?;
+    let mut err = std::io::stderr().lock();
+    for w in &r.warnings {
+        let _ = writeln!(err, "warning: {w}");
+    }
+    let _ = writeln!(
+        err,
+        "merged {} shards: {} scenarios in {:.2} s\n  wrote {} and {}",
+        r.shards,
+        r.samples,
+        t0.elapsed().as_secs_f64(),
+        r.scenarios_csv.display(),
+        r.summary_path.display()
+    );
+    drop(err);
+    // A ranking study's shards: ranked now, as the unsharded run is.
+    rank::rank_after_merge(&args.out)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn write_run_summary(
+    w: &mut impl Write,
+    study: &Study,
+    opts: &RunOptions,
+    r: &run::RunResult,
+) -> std::io::Result<()> {
+    let ran = r.scenarios.end - r.scenarios.start;
+    let what = match &r.shard {
+        Some(s) => format!(
+            "shard {} ({ran} scenarios, {} to {} of {})",
+            s.shard,
+            r.scenarios.start,
+            r.scenarios.end - 1,
+            r.samples
+        ),
+        None => format!("{} scenarios", r.samples),
+    };
+    writeln!(
+        w,
+        "{}: {what} in {:.2} s ({:.0} scenarios/s, {:.3e} steps/s), {} {} {}",
+        study.name,
+        r.wall_s,
+        ran as f64 / r.wall_s.max(1e-12),
+        r.scenario_steps as f64 / r.wall_s.max(1e-12),
+        r.backend,
+        opts.precision.name(),
+        match &r.adapter {
+            Some(a) => format!("on {a}"),
+            None => format!("on {} threads", r.threads),
+        }
+    )?;
+    if let Some(note) = &r.backend_note {
+        writeln!(w, "  backend: {note}")?;
+    }
+    if let Some(at) = r.resumed_at {
+        writeln!(w, "  resumed at scenario {at} from the checkpoint")?;
+    }
+    if let Some(status) = r.summary.status_counts() {
+        let parts: Vec<String> = status
+            .labels
+            .iter()
+            .zip(&status.counts)
+            .filter(|(_, c)| **c > 0)
+            .map(|(l, c)| format!("{l} {c}"))
+            .collect();
+        writeln!(w, "  status: {}", parts.join(", "))?;
+    }
+    let selected = |name: &str| {
+        study
+            .outputs
+            .iter()
+            .any(|&o| study.output_specs()[o].name == name)
+    };
+    let mut header = false;
+    // The headline outputs of the model's registry, in their order.
+    let headlines = study.model.headlines();
+    let (quantiles, proportions) = (&headlines.quantiles, &headlines.events);
+    for &name in quantiles {
+        let Some(s) = r.summary.numeric(name).filter(|s| s.moments.count > 0) else {
+            continue;
+        };
+        if !selected(name) {
+            continue;
+        }
+        if !header {
+            writeln!(
+                w,
+                "  {:<22} {:>10} {:>10} {:>10} {:>10}",
+                "", "p5", "p50", "p95", "p99"
+            )?;
+            header = true;
+        }
+        let q = |p| s.sketch.quantile(p);
+        writeln!(
+            w,
+            "  {name:<22} {:>10.4} {:>10.4} {:>10.4} {:>10.4}",
+            q(0.05),
+            q(0.5),
+            q(0.95),
+            q(0.99)
+        )?;
+    }
+    let mut probs = Vec::new();
+    for &name in proportions {
+        let stat = r.summary.numeric(name).filter(|s| s.proportion.n > 0);
+        if let Some(s) = stat.filter(|_| selected(name)) {
+            let (lo, hi) = s.proportion.wilson_interval(chairsim::stats::Z95);
+            probs.push(format!(
+                "P({name}) = {:.3} [{lo:.3}, {hi:.3}]",
+                s.proportion.p()
+            ));
+        }
+    }
+    if !probs.is_empty() {
+        writeln!(w, "  {}", probs.join("   "))?;
+    }
+    let clamped: Vec<String> = study
+        .varied
+        .iter()
+        .zip(&r.clamped)
+        .filter(|(_, n)| **n > 0)
+        .map(|(v, n)| format!("{} {n}", v.name))
+        .collect();
+    if !clamped.is_empty() {
+        writeln!(
+            w,
+            "  scenarios clamped into the valid range: {}",
+            clamped.join(", ")
+        )?;
+    }
+    writeln!(
+        w,
+        "  wrote {} and {}{}",
+        r.scenarios_csv.display(),
+        r.summary_path.display(),
+        match &r.shard {
+            Some(s) => format!(" and {} (for chairsim merge)", s.sidecar.display()),
+            None => String::new(),
+        }
+    )
+}
+
+// ---------------------------------------------------------------------------
+// simulate
+
+fn simulate_cmd(args: SimulateArgs) -> Result<ExitCode> {
+    let mut study = match &args.study {
+        Some(path) => Study::from_file(path)?,
+        None => match args.model {
+            Some(ModelArg::Ride) => Study::from_defaults_for(StudyModel::Ride),
+            _ => Study::from_defaults(),
+        },
+    };
+    study.apply_overrides(args.set.iter().map(String::as_str))?;
+    print_warnings(&study);
+    if study.model == StudyModel::Ride {
+        return simulate_ride(&args, &study);
+    }
+    let params = study.nominal::<Crash>();
+    let values = if args.trace.is_some() || args.plot.is_some() {
+        let (outcome, rows) =
+            crash::simulate_traced(&params, study.tables::<Crash>(), args.trace_every);
+        if let Some(path) = &args.trace {
+            write_trace(path, TRACE_COLUMNS, &rows)?;
+        }
+        if let Some(path) = &args.plot {
+            plot_trace(path, &study, TRACE_COLUMNS, PLOT_PANELS, &rows)?;
+        }
+        outcome.values()
+    } else {
+        crash::simulate(&params, study.tables::<Crash>()).values()
+    };
+    print_outcome(CRASH_OUTPUTS, &values)
+}
+
+/// `simulate` for a ride study: the nominal scenario in f64.
+fn simulate_ride(args: &SimulateArgs, study: &Study) -> Result<ExitCode> {
+    use chairsim::models::ride;
+    let params = study.nominal::<Ride>();
+    let values = if args.trace.is_some() || args.plot.is_some() {
+        let (outcome, rows) =
+            ride::simulate_traced(&params, study.tables::<Ride>(), args.trace_every);
+        if let Some(path) = &args.trace {
+            write_trace(path, ride::RIDE_TRACE_COLUMNS, &rows)?;
+        }
+        if let Some(path) = &args.plot {
+            plot_trace(
+                path,
+                study,
+                ride::RIDE_TRACE_COLUMNS,
+                RIDE_PLOT_PANELS,
+                &rows,
+            )?;
+        }
+        outcome.values()
+    } else {
+        ride::simulate(&params, study.tables::<Ride>()).values()
+    };
+    print_outcome(ride::RIDE_OUTPUTS, &values)
+}
+
+/// Prints one scenario's outcome as JSON, in registry order (a serde_json
+/// map would sort the keys).
+fn print_outcome(specs: &[OutputSpec], values: &[f64]) -> Result<ExitCode> {
+    let mut text = String::from("{\n");
+    for (i, (spec, &v)) in specs.iter().zip(values.iter()).enumerate() {
+        let sep = if i + 1 < specs.len() { "," } else { "" };
+        text.push_str(&format!(
+            "  {}: {}{sep}\n",
+            Value::from(spec.name),
+            run::output_json(spec, v)
+        ));
+    }
+    text.push_str("}\n");
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())?;
+    out.flush()?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn write_trace(path: &Path, columns: &[&str], rows: &[Vec<f64>]) -> Result<()> {
+    write_atomically(path, |w| {
+        writeln!(w, "{}", columns.join(","))?;
+        for row in rows {
+            for (i, v) in row.iter().enumerate() {
+                if i > 0 {
+                    w.write_all(b",")?;
+                }
+                write!(w, "{v}")?;
+            }
+            w.write_all(b"\n")?;
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
+/// The trace plot's panels: what a crash engineer reads first, in order.
+/// Columns that stay zero for the whole run (an unworn belt) are left out;
+/// the CSV keeps every column.
+const PLOT_PANELS: &[(&str, &[&str])] = &[
+    (
+        "deceleration, head acceleration (g)",
+        &["pulse_g", "head_accel_g"],
+    ),
+    (
+        "displacement toward travel (m)",
+        &[
+            "wheelchair_x_m",
+            "hip_x_m",
+            "knee_x_m",
+            "head_x_m",
+            "pelvis_slide_m",
+        ],
+    ),
+    (
+        "rotation from the seated posture (deg)",
+        &[
+            "wheelchair_pitch_deg",
+            "pelvis_pitch_deg",
+            "torso_pitch_deg",
+            "head_pitch_deg",
+            "shank_pitch_deg",
+        ],
+    ),
+    (
+        "contact force (N)",
+        &[
+            "obstacle_force_n",
+            "floor_body_force_n",
+            "seat_normal_n",
+            "backrest_normal_n",
+            "footrest_normal_n",
+            "rear_wheel_normal_n",
+            "castor_normal_n",
+            "lap_belt_n",
+            "shoulder_belt_n",
+            "tiedown_n",
+        ],
+    ),
+];
+
+/// The ride trace plot's panels: the road under the wheels, the frame's
+/// motion, the occupant's weighted accelerations (what a_v is made of) and
+/// the wheel loads (lift-off shows as a load of 0).
+const RIDE_PLOT_PANELS: &[(&str, &[&str])] = &[
+    (
+        "road under the wheels, wheel-radius filtered (m)",
+        &[
+            "effective_rl_m",
+            "effective_rr_m",
+            "effective_cl_m",
+            "effective_cr_m",
+            "frame_z_m",
+        ],
+    ),
+    (
+        "frame and occupant rotation (deg)",
+        &[
+            "frame_pitch_deg",
+            "frame_roll_deg",
+            "chest_pitch_deg",
+            "head_pitch_deg",
+        ],
+    ),
+    (
+        "acceleration (m/s²)",
+        &[
+            "seat_az_mps2",
+            "chest_az_mps2",
+            "head_az_mps2",
+            "head_ax_mps2",
+        ],
+    ),
+    (
+        "ISO 2631-1 weighted acceleration (m/s²)",
+        &[
+            "chest_awx_mps2",
+            "chest_awz_mps2",
+            "head_awx_mps2",
+            "head_awz_mps2",
+        ],
+    ),
+    (
+        "wheel load (N)",
+        &[
+            "load_rl_n",
+            "load_rr_n",
+            "load_cl_n",
+            "load_cr_n",
+            "cushion_n",
+        ],
+    ),
+];
+
+/// Plots the trace (time, the first column, on the x axis).
+fn plot_trace(
+    path: &Path,
+    study: &Study,
+    columns: &[&str],
+    panels: &[(&str, &[&str])],
+    rows: &[Vec<f64>],
+) -> Result<()> {
+    let time: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+    let column = |name: &str| columns.iter().position(|c| *c == name);
+    let panels: Vec<chairsim::plot::Panel> = panels
+        .iter()
+        .map(|(label, names)| chairsim::plot::Panel {
+            y_label: label.to_string(),
+            series: names
+                .iter()
+                .filter_map(|n| column(n).map(|c| (n.to_string(), c)))
+                .map(|(n, c)| (n, rows.iter().map(|r| r[c]).collect::<Vec<f64>>()))
+                .filter(|(_, v)| v.iter().any(|x| *x != 0.0))
+                .collect(),
+        })
+        .filter(|p| !p.series.is_empty())
+        .collect();
+    let title = format!("chairsim simulate: {}", study.name);
+    chairsim::plot::plot_trace_svg(path, &title, &time, &panels)
+        .with_context(|| format!("cannot plot `{}`", path.display()))?;
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------
+// params
+
+fn params_cmd(args: ParamsArgs) -> Result<ExitCode> {
+    let specs: Vec<&ParamSpec> = match args.model {
+        ModelArg::Crash => params::crash_param_specs().collect(),
+        ModelArg::Ride => chairsim::models::ride::ride_param_specs().collect(),
+    };
+    let mut out = std::io::stdout().lock();
+    if args.json {
+        let list: Vec<Value> = specs.iter().map(|s| param_json(s)).collect();
+        serde_json::to_writer_pretty(&mut out, &list)?;
+        writeln!(out)?;
+    } else {
+        let rows: Vec<[String; 6]> = specs
+            .iter()
+            .map(|s| {
+                let (default, typical, valid) = match s.kind {
+                    Kind::Path => ("-".to_string(), "-".to_string(), s.allowed_text()),
+                    Kind::Real => {
+                        // Written like the valid range ("a to b": a dash
+                        // reads badly beside negative numbers).
+                        let typical = ParamSpec {
+                            min: s.typical_min,
+                            max: s.typical_max,
+                            ..**s
+                        };
+                        (s.default_text(), typical.allowed_text(), s.allowed_text())
+                    }
+                    _ => (s.default_text(), "-".to_string(), s.allowed_text()),
+                };
+                [
+                    s.name.to_string(),
+                    s.unit.to_string(),
+                    default,
+                    typical,
+                    valid,
+                    s.doc.to_string(),
+                ]
+            })
+            .collect();
+        let head = ["name", "unit", "default", "typical", "valid", "meaning"];
+        let mut width = head.map(|h| h.chars().count());
+        for r in &rows {
+            for (w, c) in width.iter_mut().zip(r.iter()).take(5) {
+                *w = (*w).max(c.chars().count());
+            }
+        }
+        let line = |cells: [&str; 6]| {
+            let mut s = String::new();
+            for (i, c) in cells.iter().enumerate().take(5) {
+                let pad = width[i] - c.chars().count();
+                s.push_str(c);
+                s.push_str(&" ".repeat(pad + 2));
+            }
+            s.push_str(cells[5]);
+            s.push('\n');
+            s
+        };
+        out.write_all(line(head).as_bytes())?;
+        for r in &rows {
+            out.write_all(line([&r[0], &r[1], &r[2], &r[3], &r[4], &r[5]]).as_bytes())?;
+        }
+    }
+    out.flush()?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn param_json(s: &ParamSpec) -> Value {
+    let mut v = json!({ "name": s.name, "unit": s.unit, "doc": s.doc });
+    let m = v.as_object_mut().expect("object");
+    match s.kind {
+        Kind::Real => {
+            m.insert("kind".into(), "real".into());
+            m.insert("default".into(), s.default.into());
+            m.insert("min".into(), s.min.into());
+            m.insert("max".into(), s.max.into());
+            m.insert("typical_min".into(), s.typical_min.into());
+            m.insert("typical_max".into(), s.typical_max.into());
+        }
+        Kind::Bool => {
+            m.insert("kind".into(), "bool".into());
+            m.insert("default".into(), (s.default != 0.0).into());
+        }
+        Kind::Choice(values) => {
+            m.insert("kind".into(), "choice".into());
+            m.insert("default".into(), values[s.default as usize].into());
+            m.insert("values".into(), values.to_vec().into());
+        }
+        Kind::Path => {
+            m.insert("kind".into(), "path".into());
+            m.insert("default".into(), Value::Null);
+        }
+    }
+    v
+}
+
+// ---------------------------------------------------------------------------
+// bench
+
+/// Bench scenarios whose operations are counted (`chairsim::bench::flops`).
+const FLOP_SCENARIOS: u64 = 64;
+
+/// The built-in reference study.
+const REFERENCE_STUDY: &str = include_str!("../../studies/rail-reference.toml");
+
+fn median(xs: &[f64]) -> f64 {
+    let mut v = xs.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn cpu_model() -> Option<String> {
+    let text = std::fs::read_to_string("/proc/cpuinfo").ok()?;
+    text.lines()
+        .find(|l| l.starts_with("model name"))
+        .and_then(|l| l.split_once(':'))
+        .map(|(_, v)| v.trim().to_string())
+}
+
+struct Config {
+    label: &'static str,
+    backend: &'static str,
+    adapter: String,
+    threads: usize,
+    wall_s: Vec<f64>,
+    scenarios_per_s: Vec<f64>,
+    steps_per_s: Vec<f64>,
+    /// The GPU side, on the GPU engine only.
+    gpu: Option<GpuTimes>,
+}
+
+/// What `bench` measures of the GPU engine beyond throughput.
+struct GpuTimes {
+    info: chairsim::gpu::GpuInfo,
+    /// Wall time of compiling the kernel on the fresh device, s.
+    shader_compile_s: f64,
+    timestamp_period_ns: Option<f64>,
+    /// Device time of the compute passes, per timed run (`wall_s` order);
+    /// empty when unavailable.
+    pass_s: Vec<f64>,
+    /// Why `pass_s` is empty.
+    pass_note: Option<String>,
+}
+
+impl GpuTimes {
+    /// Median share of each run's wall time spent in the compute passes.
+    fn pass_share(&self, wall_s: &[f64]) -> Option<f64> {
+        let shares: Vec<f64> = self
+            .pass_s
+            .iter()
+            .zip(wall_s)
+            .map(|(g, w)| g / w.max(1e-12))
+            .collect();
+        (!shares.is_empty()).then(|| median(&shares))
+    }
+}
+
+fn spread(xs: &[f64]) -> Value {
+    json!({
+        "median": median(xs),
+        "min": xs.iter().copied().fold(f64::INFINITY, f64::min),
+        "max": xs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    })
+}
+
+/// The GPU engine for `bench`, with its compute passes timed: required
+/// under `--backend gpu`; under `auto`, where it starts (any adapter:
+/// this measures it), else the reason it was left out.
+fn bench_gpu_engine(
+    backend: Backend,
+    precision: Precision,
+) -> Result<(Option<run::Engine>, Option<String>)> {
+    let started = match backend {
+        Backend::Cpu => return Ok((None, None)),
+        Backend::Gpu => run::Engine::select(run::Backend::Gpu, precision)?,
+        Backend::Auto => match run::Engine::select(run::Backend::Gpu, precision) {
+            Ok(e) => e,
+            Err(e) => {
+                return Ok((
+                    None,
+                    Some(format!("gpu not timed: {:#}", anyhow::Error::from(e))),
+                ));
+            }
+        },
+    };
+    Ok((Some(started.with_pass_timing()), None))
+}
+
+fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
+    let study = Study::from_toml_str(
+        REFERENCE_STUDY,
+        "studies/rail-reference.toml (built in)",
+        Path::new("."),
+        "rail-reference",
+    )?;
+    let precision: Precision = args.precision.into();
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cpu = cpu_model().unwrap_or_else(|| "unknown CPU".to_string());
+    let n = args.scenarios;
+    let mut configs = Vec::new();
+    let mut warnings = Vec::new();
+    let mut steps_per_run = 0;
+    let cpu_engine = run::Engine::cpu();
+    let (gpu_engine, gpu_skipped) = bench_gpu_engine(args.backend, precision)?;
+    let mut runs = vec![
+        ("single thread", Some(1), &cpu_engine),
+        ("all threads", None, &cpu_engine),
+    ];
+    if let Some(g) = &gpu_engine {
+        runs.push(("gpu", None, g));
+    }
+    // The baseline the batch step is measured against, in the same run:
+    // the CPU engine without lanes, one scenario at a time.
+    let one_at_a_time = run::Engine::cpu_one_at_a_time();
+    runs.push(("one at a time", Some(1), &one_at_a_time));
+    for (label, threads, eng) in runs {
+        // Warm-up: page in code and data, spin up the pool.
+        run::run_in_memory_on(&study, n.min(64), precision, threads, eng)?;
+        let mut c = Config {
+            label,
+            backend: eng.backend(),
+            adapter: eng.adapter().unwrap_or_else(|| cpu.clone()),
+            threads: 0,
+            wall_s: Vec::new(),
+            scenarios_per_s: Vec::new(),
+            steps_per_s: Vec::new(),
+            gpu: eng.kernel().map(|k| GpuTimes {
+                info: k.gpu().info.clone(),
+                shader_compile_s: k.compile_s(),
+                timestamp_period_ns: k.gpu().timestamp_period_ns(),
+                pass_s: Vec::new(),
+                pass_note: None,
+            }),
+        };
+        for _ in 0..args.repeat {
+            let r = run::run_in_memory_on(&study, n, precision, threads, eng)?;
+            let wall = r.wall_s.max(1e-12);
+            c.threads = r.threads;
+            steps_per_run = r.scenario_steps;
+            c.wall_s.push(r.wall_s);
+            c.scenarios_per_s.push(r.samples as f64 / wall);
+            c.steps_per_s.push(r.scenario_steps as f64 / wall);
+            if let Some(g) = &mut c.gpu {
+                match (r.gpu_pass_s, r.gpu_pass_note) {
+                    (Some(s), _) => g.pass_s.push(s),
+                    (None, note) => g.pass_note = note,
+                }
+            }
+        }
+        if let Some(g) = &mut c.gpu {
+            // All runs or none: a figure that covers only some would mislead.
+            if g.pass_note.is_some() {
+                g.pass_s.clear();
+            }
+            if g.info.software {
+                warnings.push(format!(
+                    "{label}: adapter `{}` is a CPU (software) device: its times are the shader running on the CPU cores, not on a GPU",
+                    g.info.name
+                ));
+            }
+        }
+        let med = median(&c.wall_s);
+        if c.wall_s.len() >= 3 && c.wall_s[0] > 1.25 * med {
+            warnings.push(format!(
+                "{label}: the first timed run was {:.0} % slower than the median (caches or CPU frequency still settling); consider more --repeat",
+                100.0 * (c.wall_s[0] / med - 1.0)
+            ));
+        }
+        let (lo, hi) = c
+            .wall_s
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(lo, hi), &w| {
+                (lo.min(w), hi.max(w))
+            });
+        if c.wall_s.len() >= 2 && hi > 1.5 * lo {
+            warnings.push(format!(
+                "{label}: run times vary by {:.0} % (the machine may be busy); results are unreliable",
+                100.0 * (hi / lo - 1.0)
+            ));
+        }
+        if med < 0.05 {
+            warnings.push(format!(
+                "{label}: a run takes only {:.1} ms; use more --scenarios for a stable figure",
+                med * 1e3
+            ));
+        }
+        configs.push(c);
+    }
+    let speedup = median(&configs[1].scenarios_per_s) / median(&configs[0].scenarios_per_s);
+    let baseline = configs.last().expect("the baseline run");
+    let lanes_speedup = median(&configs[0].scenarios_per_s) / median(&baseline.scenarios_per_s);
+    // Counted operations per step over the first bench scenarios (the same
+    // point set), and the f32 peak they are compared with.
+    let flops = chairsim::bench::flops::study_step_flops(&study, n, FLOP_SCENARIOS)?;
+    let flops_per_step = flops.step.flops(1.0);
+    let peak = match args.peak_gflops {
+        Some(g) => Some(chairsim::bench::flops::Peak::given(g, cores)),
+        None => chairsim::bench::flops::Peak::of_machine(cores),
+    };
+    // GFLOP/s per timed run, and the fraction of the CPU's peak (not for the
+    // GPU engine: the peak is the CPU's).
+    let gflops = |c: &Config| -> Vec<f64> {
+        c.steps_per_s
+            .iter()
+            .map(|s| s * flops_per_step / 1e9)
+            .collect()
+    };
+    let of_peak = |c: &Config| -> Option<f64> {
+        let p = peak.as_ref().filter(|_| c.backend == "cpu")?;
+        Some(median(&gflops(c)) / p.gflops)
+    };
+    let mut out = std::io::stdout().lock();
+    if args.json {
+        let runs: Vec<Value> = configs
+            .iter()
+            .map(|c| {
+                let g = c.gpu.as_ref();
+                json!({
+                    "backend": c.backend,
+                    "adapter": c.adapter,
+                    "precision": precision.name(),
+                    "config": c.label,
+                    "threads": c.threads,
+                    "wall_s": c.wall_s,
+                    "scenarios_per_s": spread(&c.scenarios_per_s),
+                    "scenario_steps_per_s": spread(&c.steps_per_s),
+                    // Counted model flops per step × steps/s (see "flops").
+                    "gflops": spread(&gflops(c)),
+                    "fraction_of_f32_peak": of_peak(c),
+                    // GPU only (null on the CPU engine).
+                    "adapter_type": g.map(|g| &g.info.device_type),
+                    "software_adapter": g.map(|g| g.info.software),
+                    "driver": g.map(|g| &g.info.driver),
+                    "shader_compile_s": g.map(|g| g.shader_compile_s),
+                    "timestamp_query": g.map(|g| g.timestamp_period_ns.is_some()),
+                    "timestamp_period_ns": g.and_then(|g| g.timestamp_period_ns),
+                    "gpu_pass_s": g.and_then(|g| (!g.pass_s.is_empty()).then_some(&g.pass_s)),
+                    "gpu_pass_share": g.and_then(|g| g.pass_share(&c.wall_s)),
+                    "gpu_pass_note": g.and_then(|g| g.pass_note.as_ref()),
+                })
+            })
+            .collect();
+        let v = json!({
+            "chairsim_version": env!("CARGO_PKG_VERSION"),
+            "study": study.name,
+            "scenarios": n,
+            "repeat": args.repeat,
+            "scenario_steps_per_run": steps_per_run,
+            "machine": { "cores": cores, "cpu": cpu },
+            "runs": runs,
+            "speedup_all_vs_single": speedup,
+            "speedup_lanes_vs_one_at_a_time": lanes_speedup,
+            "flops": {
+                "note": "counted scalar operations of the model's source (chairsim::bench::flops::Counted), not hardware counters",
+                "scenarios_counted": flops.scenarios,
+                "per_step": flops.step,
+                "integrator_per_step": flops.integrator,
+                "setup_per_scenario": flops.setup,
+                "basic_per_step": flops.step.basic(),
+                "special_per_step": flops.step.special(),
+                "special_cost": 1.0,
+                "flops_per_step": flops_per_step,
+            },
+            "peak": peak,
+            "gpu_skipped": gpu_skipped,
+            "warnings": warnings,
+        });
+        serde_json::to_writer_pretty(&mut out, &v)?;
+        writeln!(out)?;
+    } else {
+        writeln!(
+            out,
+            "chairsim {} bench: {} ({} scenarios, {} steps per run), cpu {}, {} timed runs each",
+            env!("CARGO_PKG_VERSION"),
+            study.name,
+            n,
+            steps_per_run,
+            precision.name(),
+            args.repeat
+        )?;
+        writeln!(out, "machine: {cpu}, {cores} cores")?;
+        writeln!(
+            out,
+            "{:<14} {:>7}  {:>28}  {:>32}  {:>8}  {:>18}  {:>16}",
+            "config",
+            "threads",
+            "scenarios/s median [min–max]",
+            "scenario-steps/s median [min–max]",
+            "wall_s",
+            "gpu_pass_s (share)",
+            "shader_compile_s"
+        )?;
+        for c in &configs {
+            let s = &c.scenarios_per_s;
+            let t = &c.steps_per_s;
+            let mm = |v: &[f64]| {
+                (
+                    v.iter().copied().fold(f64::INFINITY, f64::min),
+                    v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                )
+            };
+            let (slo, shi) = mm(s);
+            let (tlo, thi) = mm(t);
+            // Medians; "-": not applicable (CPU), "n/a": not measurable.
+            let (pass, compile) = match &c.gpu {
+                None => ("-".to_string(), "-".to_string()),
+                Some(g) => (
+                    match g.pass_share(&c.wall_s) {
+                        Some(share) => {
+                            format!("{:.4} ({:.0} %)", median(&g.pass_s), 100.0 * share)
+                        }
+                        None => "n/a".to_string(),
+                    },
+                    format!("{:.3}", g.shader_compile_s),
+                ),
+            };
+            writeln!(
+                out,
+                "{:<14} {:>7}  {:>28}  {:>32}  {:>8.4}  {:>18}  {:>16}",
+                c.label,
+                c.threads,
+                format!("{:.0} [{:.0}–{:.0}]", median(s), slo, shi),
+                format!("{:.3e} [{:.3e}–{:.3e}]", median(t), tlo, thi),
+                median(&c.wall_s),
+                pass,
+                compile,
+            )?;
+        }
+        writeln!(out, "all threads / single thread: {speedup:.2}×")?;
+        writeln!(
+            out,
+            "single thread / one at a time (batch step, {} lanes, against one scenario at a time, 1 thread each): {lanes_speedup:.2}×",
+            chairsim::models::crash::BATCH_LANES
+        )?;
+        let f = &flops.step;
+        writeln!(
+            out,
+            "flops: counted scalar operations of the model's source, not hardware counters; mean over the first {} scenarios",
+            flops.scenarios
+        )?;
+        writeln!(
+            out,
+            "  per step: {:.0} basic (add/sub {:.0}, mul {:.0}, fma {:.0} ×2, div {:.0}) + {:.0} sqrt + {:.0} transcendental at 1 op each (a lower bound) = {:.0}; {:.0} compare/min/max/abs, not flops",
+            f.basic(),
+            f.add,
+            f.mul,
+            f.fma,
+            f.div,
+            f.sqrt,
+            f.transcendental,
+            flops_per_step,
+            f.compare
+        )?;
+        writeln!(
+            out,
+            "  set-up per scenario (not in the rates): {:.0} flops",
+            flops.setup.flops(1.0)
+        )?;
+        match &peak {
+            Some(p) => writeln!(out, "f32 peak: {}", p.describe())?,
+            None => writeln!(
+                out,
+                "f32 peak: unknown (no clock in /proc/cpuinfo); give --peak-gflops"
+            )?,
+        }
+        for c in &configs {
+            writeln!(
+                out,
+                "{:<14} {:>8.2} GFLOP/s  {}",
+                c.label,
+                median(&gflops(c)),
+                match (of_peak(c), &c.gpu) {
+                    (Some(x), _) => format!("{:.2} % of f32 peak", 100.0 * x),
+                    (None, Some(_)) => "(the peak is the CPU's)".to_string(),
+                    (None, None) => "of an unknown peak".to_string(),
+                }
+            )?;
+        }
+        if let Some(g) = configs.get(2) {
+            writeln!(
+                out,
+                "gpu ({}) / all threads: {:.2}×",
+                g.adapter,
+                median(&g.scenarios_per_s) / median(&configs[1].scenarios_per_s)
+            )?;
+        }
+        for c in &configs {
+            let Some(g) = &c.gpu else { continue };
+            let i = &g.info;
+            writeln!(
+                out,
+                "{}: adapter {} ({}, {}, {}); timestamp queries: {}",
+                c.label,
+                i.name,
+                i.backend,
+                i.device_type,
+                if i.driver.is_empty() {
+                    "no driver info"
+                } else {
+                    &i.driver
+                },
+                match g.timestamp_period_ns {
+                    Some(p) => format!("supported, {p} ns per tick"),
+                    None => "not supported".to_string(),
+                }
+            )?;
+            if let Some(note) = &g.pass_note {
+                writeln!(out, "{}: gpu_pass_s n/a: {note}", c.label)?;
+            }
+        }
+        if let Some(skipped) = &gpu_skipped {
+            writeln!(out, "{skipped}")?;
+        }
+        for w in &warnings {
+            writeln!(out, "warning: {w}")?;
+        }
+    }
+    out.flush()?;
+    Ok(ExitCode::SUCCESS)
+}

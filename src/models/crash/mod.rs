@@ -1,0 +1,654 @@
+//! The crash model (docs/brief.md §2): bodies, contacts, restraints, pulse and the
+//! fixed-step integrator. Derivation in `docs/model.md`.
+
+pub mod dynamics;
+pub mod geometry;
+pub mod gpu;
+pub mod injury;
+pub mod outcome;
+pub mod params;
+pub mod pulse;
+
+pub use outcome::{CRASH_OUTPUTS, CrashOutcome, crash_output};
+
+use crate::models::crash::injury::{HeadInjury, INJURY_BIN_S};
+use crate::models::crash::params::CrashParams;
+use crate::num::real::{Lane, LaneMask, Lanes, Real};
+use crate::num::vec2::{V2, v2};
+use dynamics::{
+    CrashState, FLOOR_PART_CODES, N_OBSTACLE_PARTS, StepReport, TrackedReport, Trig, step_at,
+};
+use geometry::{Gather, HEAD, PELVIS, SHANK, Setup, TIP_LIFT_M, TORSO};
+use outcome::{STATUS_NONFINITE, STATUS_OK, STATUS_UNSTABLE};
+use pulse::G;
+
+/// Study-wide tabulated inputs shared by every scenario: a CSV crash pulse and
+/// a CSV obstacle force–deflection law. Empty when unused.
+#[derive(Clone, Debug, Default)]
+pub struct Tables<T> {
+    /// Pulse sample times, s, strictly increasing from 0.
+    pub pulse_time_s: Vec<T>,
+    /// Floor deceleration at those times, g.
+    pub pulse_decel_g: Vec<T>,
+    /// Obstacle deflection, m, strictly increasing from 0.
+    pub law_deflection_m: Vec<T>,
+    /// Obstacle force at that deflection, N.
+    pub law_force_n: Vec<T>,
+}
+
+impl Tables<f64> {
+    pub fn cast<T: Real>(&self) -> Tables<T> {
+        let c = |v: &Vec<f64>| v.iter().map(|&x| T::of(x)).collect();
+        Tables {
+            pulse_time_s: c(&self.pulse_time_s),
+            pulse_decel_g: c(&self.pulse_decel_g),
+            law_deflection_m: c(&self.law_deflection_m),
+            law_force_n: c(&self.law_force_n),
+        }
+    }
+}
+
+/// A per-step callback: set-up, state after the step, and the step's report.
+pub type Observer<'a, T> = dyn FnMut(&Setup<T>, &CrashState<T>, &StepReport<T>) + 'a;
+
+/// Names of the trace columns, in order. Positions are displacements in the
+/// vehicle frame from the initial (settled) position, angles are from the
+/// initial posture, forces are magnitudes.
+pub const TRACE_COLUMNS: &[&str] = &[
+    "time_s",
+    "pulse_g",
+    "wheelchair_x_m",
+    "wheelchair_z_m",
+    "wheelchair_pitch_deg",
+    "hip_x_m",
+    "hip_z_m",
+    "pelvis_slide_m",
+    "pelvis_pitch_deg",
+    "torso_pitch_deg",
+    "head_pitch_deg",
+    "shank_pitch_deg",
+    "head_x_m",
+    "head_z_m",
+    "knee_x_m",
+    "knee_z_m",
+    "head_accel_g",
+    "seat_normal_n",
+    "seat_friction_n",
+    "backrest_normal_n",
+    "footrest_normal_n",
+    "footrest_friction_n",
+    "rear_wheel_normal_n",
+    "castor_normal_n",
+    "wheel_friction_n",
+    "lap_belt_n",
+    "shoulder_belt_n",
+    "tiedown_n",
+    "obstacle_force_n",
+    "floor_body_force_n",
+    "energy_j",
+];
+
+/// World positions of the tracked points.
+#[derive(Clone, Copy)]
+struct Points<T> {
+    head: V2<T>,
+    knee: V2<T>,
+    hip: V2<T>,
+    chair: V2<T>,
+    /// Hip along the seat, relative to the chair.
+    hip_on_seat: T,
+    rear_wheel_z: T,
+    castor_z: T,
+}
+
+/// `trig` is the state's [`Trig`]: `v.rot(c, s)` with its (cos, sin) is
+/// `v.rotated(angle)`.
+fn points<T: Lane>(s: &Setup<T>, st: &CrashState<T>, trig: &Trig<T>) -> Points<T> {
+    let q = &st.occ_q;
+    let [pelvis, torso, head_cs, _] = trig.occ;
+    let (pc, ps) = trig.chair;
+    let hip = v2(q[0], q[1]);
+    let neck = s.neck.rot(torso.0, torso.1);
+    let head = hip + neck + s.cg[HEAD].rot(head_cs.0, head_cs.1);
+    let knee = hip + s.knee.rot(pelvis.0, pelvis.1);
+    let chair = v2(st.chair_q[0], st.chair_q[1]);
+    let seat_o = chair + s.seat.origin.rot(pc, ps);
+    let seat_t = s.seat.tangent.rot(pc, ps);
+    Points {
+        head,
+        knee,
+        hip,
+        chair,
+        hip_on_seat: (hip - seat_o).dot(seat_t),
+        rear_wheel_z: (chair + s.rear_wheel.rot(pc, ps)).z,
+        castor_z: (chair + s.castor.rot(pc, ps)).z,
+    }
+}
+
+/// Head CG acceleration in the inertial frame, m/s² (gravity excluded).
+fn head_acceleration<T: Lane>(
+    s: &Setup<T>,
+    st: &CrashState<T>,
+    trig: &Trig<T>,
+    rep: &TrackedReport<T>,
+) -> V2<T> {
+    let v = &st.occ_v;
+    let a = &rep.occ_acc;
+    let [_, torso, head_cs, _] = trig.occ;
+    let neck = s.neck.rot(torso.0, torso.1);
+    let head = s.cg[HEAD].rot(head_cs.0, head_cs.1);
+    let rel = v2(a[0], a[1]) + neck.perp() * a[3] + head.perp() * a[4]
+        - neck * (v[3] * v[3])
+        - head * (v[4] * v[4]);
+    // The vehicle frame decelerates: a_inertial = a_rel − facing·a_T x̂.
+    rel - v2(s.facing * rep.pulse_mps2, T::zero())
+}
+
+/// Running maxima and first-contact bookkeeping over t ≥ 0.
+struct Tracker<T> {
+    origin: Points<T>,
+    torso0: T,
+    pitch0: T,
+    out: CrashOutcome<T>,
+    pitch_extreme: T,
+    injury: HeadInjury<T>,
+    bin_sum: T,
+    bin_count: u32,
+    steps_per_bin: u32,
+}
+
+impl<T: Lane> Tracker<T> {
+    fn new(s: &Setup<T>, st: &CrashState<T>, trig: &Trig<T>) -> Self {
+        // Lane 0's: a batch's lanes share dt (`Setup::batch_key`).
+        let bin = <T::Scalar as Real>::of(INJURY_BIN_S) / s.dt.lane(0);
+        let steps_per_bin = (num_traits::Float::round(bin).f64() as u32).max(1);
+        Tracker {
+            origin: points(s, st, trig),
+            torso0: st.occ_q[3],
+            pitch0: st.chair_q[2],
+            out: CrashOutcome {
+                tip_threshold_g: s.tip_threshold_g,
+                ..Default::default()
+            },
+            pitch_extreme: T::zero(),
+            injury: HeadInjury::new(),
+            bin_sum: T::zero(),
+            bin_count: 0,
+            steps_per_bin,
+        }
+    }
+
+    /// One step's update. Written with masks, like the step, so a batch's
+    /// lanes update together; a lane whose run has ended goes on being
+    /// updated from its (discarded) state, its outcome already taken.
+    #[inline(always)]
+    fn update(&mut self, s: &Setup<T>, st: &CrashState<T>, trig: &Trig<T>, rep: &TrackedReport<T>) {
+        let (z, one) = (T::zero(), T::one());
+        let p = points(s, st, trig);
+        let o = &self.origin;
+        let out = &mut self.out;
+        let fwd = |now: V2<T>, then: V2<T>| s.facing * (now.x - then.x);
+        out.head_excursion_m = out.head_excursion_m.max(fwd(p.head, o.head));
+        out.knee_excursion_m = out.knee_excursion_m.max(fwd(p.knee, o.knee));
+        out.pelvis_excursion_m = out.pelvis_excursion_m.max(fwd(p.hip, o.hip));
+        out.wheelchair_travel_m = out.wheelchair_travel_m.max(fwd(p.chair, o.chair));
+        out.pelvis_slide_m = out.pelvis_slide_m.max(p.hip_on_seat - o.hip_on_seat);
+        let deg = T::of(180.0 / std::f64::consts::PI);
+        out.torso_flexion_max_deg = out
+            .torso_flexion_max_deg
+            .max((st.occ_q[3] - self.torso0) * deg);
+        let pitch = st.chair_q[2] - self.pitch0;
+        self.pitch_extreme = T::select(
+            pitch.abs().gt(self.pitch_extreme.abs()),
+            pitch,
+            self.pitch_extreme,
+        );
+        let lift = (p.rear_wheel_z - o.rear_wheel_z).max(p.castor_z - o.castor_z);
+        out.tipped = T::select(lift.gt(T::of(TIP_LIFT_M)), one, out.tipped);
+        out.ejected = T::select(rep.ischial_along_seat.gt(s.seat.length), one, out.ejected);
+
+        // Secondary collision: the obstacle, or the floor in open space
+        // (its five parts padded with zero forces, which neither add to
+        // the total nor win the first-contact search).
+        let on = s.obstacle_on.gt(z);
+        let pick = |i: usize, obstacle: &[T; N_OBSTACLE_PARTS], floor: &[T], pad: T| {
+            T::select(
+                on,
+                obstacle[i],
+                if i < floor.len() { floor[i] } else { pad },
+            )
+        };
+        let floor_codes = FLOOR_PART_CODES.map(|c| T::of(c as f64));
+        let mut total = z;
+        let (mut first_force, mut first_code, mut first_speed) = (z, z, z);
+        for i in 0..N_OBSTACLE_PARTS {
+            let force = pick(i, &rep.obstacle_n, &rep.floor_n, z);
+            let code = pick(i, &rep.obstacle_part, &floor_codes, z);
+            let speed = pick(i, &rep.obstacle_speed, &rep.floor_speed, z);
+            total = total + force;
+            if i == 0 {
+                (first_force, first_code, first_speed) = (force, code, speed);
+            } else {
+                // The first part of largest force (strict `>`).
+                let larger = force.gt(first_force);
+                first_force = T::select(larger, force, first_force);
+                first_code = T::select(larger, code, first_code);
+                first_speed = T::select(larger, speed, first_speed);
+            }
+        }
+        let new_contact = total.gt(z) & out.contact.lt(T::of(0.5));
+        if new_contact.any() {
+            out.contact = T::select(new_contact, one, out.contact);
+            out.contact_part = T::select(new_contact, first_code, out.contact_part);
+            out.contact_time_s = T::select(new_contact, st.time_s, out.contact_time_s);
+            out.impact_speed_mps = T::select(new_contact, first_speed.max(z), out.impact_speed_mps);
+        }
+        out.contact_force_peak_n = out.contact_force_peak_n.max(total);
+
+        let a = head_acceleration(s, st, trig, rep).norm() / T::of(G);
+        self.bin_sum = self.bin_sum + a;
+        self.bin_count += 1;
+        if self.bin_count == self.steps_per_bin {
+            self.injury
+                .push_bin(self.bin_sum / T::of(self.steps_per_bin as f64));
+            self.bin_sum = T::zero();
+            self.bin_count = 0;
+        }
+    }
+
+    /// Lane `l`'s outcome, the run having ended with `status`.
+    fn outcome(&self, l: usize, status: u32) -> CrashOutcome<T::Scalar> {
+        let deg = <T::Scalar as Real>::of(180.0 / std::f64::consts::PI);
+        let o = &self.out;
+        let lane = |v: T| v.lane(l);
+        CrashOutcome {
+            head_excursion_m: lane(o.head_excursion_m),
+            knee_excursion_m: lane(o.knee_excursion_m),
+            pelvis_excursion_m: lane(o.pelvis_excursion_m),
+            pelvis_slide_m: lane(o.pelvis_slide_m),
+            torso_flexion_max_deg: lane(o.torso_flexion_max_deg),
+            wheelchair_travel_m: lane(o.wheelchair_travel_m),
+            wheelchair_pitch_max_deg: lane(self.pitch_extreme) * deg,
+            tipped: lane(o.tipped),
+            ejected: lane(o.ejected),
+            contact: lane(o.contact),
+            contact_part: lane(o.contact_part),
+            contact_time_s: lane(o.contact_time_s),
+            impact_speed_mps: lane(o.impact_speed_mps),
+            contact_force_peak_n: lane(o.contact_force_peak_n),
+            head_peak_g: lane(self.injury.clip3ms_g()),
+            hic15: lane(self.injury.hic15()),
+            hic36: lane(self.injury.hic36()),
+            tip_threshold_g: lane(o.tip_threshold_g),
+            status: <T::Scalar as Real>::of(status as f64),
+        }
+    }
+
+    fn finish(self, status: u32) -> CrashOutcome<T::Scalar> {
+        self.outcome(0, status)
+    }
+}
+
+/// Health check of the state: finite, and within physical bounds.
+fn state_status<T: Real>(st: &CrashState<T>) -> u32 {
+    let mut finite = true;
+    let mut bounded = true;
+    for i in 0..6 {
+        finite &= st.occ_q[i].is_finite() && st.occ_v[i].is_finite();
+        bounded &= st.occ_v[i].abs() < T::of(200.0);
+    }
+    for i in 0..3 {
+        finite &= st.chair_q[i].is_finite() && st.chair_v[i].is_finite();
+        bounded &= st.chair_v[i].abs() < T::of(200.0);
+    }
+    bounded &= st.occ_q[0].abs() < T::of(50.0) && st.occ_q[1].abs() < T::of(50.0);
+    if !finite {
+        STATUS_NONFINITE
+    } else if !bounded {
+        STATUS_UNSTABLE
+    } else {
+        STATUS_OK
+    }
+}
+
+/// Runs one scenario to completion.
+pub fn simulate<T: Real>(params: &CrashParams<T>, tables: &Tables<T>) -> CrashOutcome<T> {
+    run(params, tables, 0, &mut |_, _, _| {})
+}
+
+/// Runs one scenario and records a trace row (see [`TRACE_COLUMNS`]) every
+/// `every_steps` steps from the pulse onset.
+pub fn simulate_traced<T: Real>(
+    params: &CrashParams<T>,
+    tables: &Tables<T>,
+    every_steps: usize,
+) -> (CrashOutcome<T>, Vec<Vec<f64>>) {
+    let mut rows = Vec::new();
+    let mut origin: Option<Points<T>> = None;
+    let mut angle0 = [T::zero(); 4];
+    let out = run(params, tables, every_steps.max(1), &mut |s, st, rep| {
+        let trig = Trig::of(st);
+        let o = *origin.get_or_insert_with(|| {
+            angle0 = [st.occ_q[2], st.occ_q[3], st.occ_q[4], st.chair_q[2]];
+            points(s, st, &trig)
+        });
+        let p = points(s, st, &trig);
+        let deg = 180.0 / std::f64::consts::PI;
+        let dx = |a: V2<T>, b: V2<T>| (s.facing * (a.x - b.x)).f64();
+        let dz = |a: V2<T>, b: V2<T>| (a.z - b.z).f64();
+        let q = &st.occ_q;
+        rows.push(vec![
+            st.time_s.f64(),
+            rep.pulse_mps2.f64() / G,
+            dx(p.chair, o.chair),
+            dz(p.chair, o.chair),
+            (st.chair_q[2] - angle0[3]).f64() * deg,
+            dx(p.hip, o.hip),
+            dz(p.hip, o.hip),
+            (p.hip_on_seat - o.hip_on_seat).f64(),
+            (q[PELVIS + 2] - angle0[0]).f64() * deg,
+            (q[TORSO + 2] - angle0[1]).f64() * deg,
+            (q[HEAD + 2] - angle0[2]).f64() * deg,
+            q[SHANK + 2].f64() * deg,
+            dx(p.head, o.head),
+            dz(p.head, o.head),
+            dx(p.knee, o.knee),
+            dz(p.knee, o.knee),
+            head_acceleration(s, st, &trig, &TrackedReport::of(rep))
+                .norm()
+                .f64()
+                / G,
+            rep.seat_normal_n.f64(),
+            rep.seat_friction_n.f64().abs(),
+            rep.back_normal_n.f64(),
+            rep.foot_normal_n.f64(),
+            rep.foot_friction_n.f64().abs(),
+            rep.rear_wheel_n.f64(),
+            rep.castor_n.f64(),
+            rep.wheel_friction_n.f64().abs(),
+            rep.lap_belt_n.f64(),
+            rep.shoulder_belt_n.f64(),
+            rep.tiedown_n.f64(),
+            rep.obstacle_n.iter().map(|v| v.f64()).sum(),
+            rep.floor_n.iter().map(|v| v.f64()).sum(),
+            dynamics::mechanical_energy(s, st, tables).f64(),
+        ]);
+    });
+    (out, rows)
+}
+
+/// The scenario loop: settle, then integrate from the pulse onset, updating
+/// the outcome each step; `observe` is called every `every` steps (0: never)
+/// after the onset.
+fn run<T: Real>(
+    params: &CrashParams<T>,
+    tables: &Tables<T>,
+    every: usize,
+    observe: &mut Observer<T>,
+) -> CrashOutcome<T> {
+    let mut setup = Setup::new(params);
+    setup.obstacle_tabulated = tables.law_deflection_m.len() >= 2;
+    run_setup(&setup, tables, every, observe)
+}
+
+/// [`simulate`] from an already derived (and possibly modified) set-up: the
+/// entry point of the physics tests, which pin coordinates or remove
+/// contacts to isolate one mechanism.
+pub fn run_setup<T: Real>(
+    s: &Setup<T>,
+    tables: &Tables<T>,
+    every: usize,
+    observe: &mut Observer<T>,
+) -> CrashOutcome<T> {
+    let mut st = CrashState::initial(s);
+    // (cos, sin) of the state's angles, for the next step and the tracker.
+    let mut trig = Trig::of(&st);
+    for _ in 0..s.settle_steps {
+        step_at(s, &mut st, tables, &trig);
+        trig = Trig::of(&st);
+    }
+    let mut tracker = Tracker::new(s, &st, &trig);
+    let mut status = state_status(&st);
+    for i in 0..s.sim_steps {
+        if status != STATUS_OK {
+            break;
+        }
+        let rep = step_at(s, &mut st, tables, &trig);
+        trig = Trig::of(&st);
+        tracker.update(s, &st, &trig, &TrackedReport::of(&rep));
+        if every > 0 && (i as usize).is_multiple_of(every) {
+            observe(s, &st, &rep);
+        }
+        if i % 64 == 63 {
+            status = state_status(&st);
+        }
+    }
+    status = status.max(state_status(&st));
+    tracker.finish(status)
+}
+
+/// Scenarios per batch of the CPU engine's batch step ([`simulate_batch`]):
+/// eight f64 lanes fill an AVX-512 register (two AVX2 ones).
+pub const BATCH_LANES: usize = 8;
+
+/// Runs each scenario to completion, as [`simulate`] does, in batches of
+/// [`BATCH_LANES`] side by side; returned in `params` order.
+///
+/// Each outcome is [`simulate`]'s bit for bit: the batch step is the same
+/// code with each operation applied to every lane (see [`crate::num::real::Lane`]),
+/// and each lane keeps its own outcome tracker, its own step count and its
+/// own health check. Scenarios are batched with others of the same
+/// [`Setup::batch_key`] (in practice the whole call, unless the pulse shape,
+/// occupant model or settling time is varied), longest first; a short last
+/// batch repeats a lane and discards it.
+pub fn simulate_batch<S: BatchReal>(
+    params: &[CrashParams<S>],
+    tables: &Tables<S>,
+) -> Vec<CrashOutcome<S>> {
+    S::simulate_batch(params, tables)
+}
+
+/// A float type the crash model's batch step ([`simulate_batch`]) runs in.
+/// f32 and f64 run the lane-batched step, compiled here once for each (a
+/// generic call in another crate would compile the step again); another
+/// [`Real`] that implements this trait without overriding the method runs
+/// one scenario at a time.
+pub trait BatchReal: Real {
+    /// [`simulate_batch`] in this type.
+    fn simulate_batch(
+        params: &[CrashParams<Self>],
+        tables: &Tables<Self>,
+    ) -> Vec<CrashOutcome<Self>> {
+        params.iter().map(|p| simulate(p, tables)).collect()
+    }
+}
+
+impl BatchReal for f32 {
+    fn simulate_batch(
+        params: &[CrashParams<Self>],
+        tables: &Tables<Self>,
+    ) -> Vec<CrashOutcome<Self>> {
+        simulate_lanes(params, tables)
+    }
+}
+
+impl BatchReal for f64 {
+    fn simulate_batch(
+        params: &[CrashParams<Self>],
+        tables: &Tables<Self>,
+    ) -> Vec<CrashOutcome<Self>> {
+        simulate_lanes(params, tables)
+    }
+}
+
+/// [`simulate_batch`]'s body, for [`BatchReal::simulate_batch`] to
+/// instantiate.
+fn simulate_lanes<S: Real>(params: &[CrashParams<S>], tables: &Tables<S>) -> Vec<CrashOutcome<S>> {
+    let setups: Vec<Setup<S>> = params
+        .iter()
+        .map(|p| {
+            let mut s = Setup::new(p);
+            s.obstacle_tabulated = tables.law_deflection_m.len() >= 2;
+            s
+        })
+        .collect();
+    let mut order: Vec<usize> = (0..setups.len()).collect();
+    order.sort_by_key(|&i| {
+        (
+            setups[i].batch_key(),
+            std::cmp::Reverse(setups[i].sim_steps),
+        )
+    });
+    let mut out = vec![CrashOutcome::default(); setups.len()];
+    let mut start = 0;
+    while start < order.len() {
+        let key = setups[order[start]].batch_key();
+        let mut end = start + 1;
+        while end < order.len()
+            && end - start < BATCH_LANES
+            && setups[order[end]].batch_key() == key
+        {
+            end += 1;
+        }
+        let lanes = &order[start..end];
+        let batch: [&Setup<S>; BATCH_LANES] =
+            std::array::from_fn(|l| &setups[lanes[l.min(lanes.len() - 1)]]);
+        let outcomes = run_lanes_dispatch(batch, lanes.len(), tables);
+        for (l, &i) in lanes.iter().enumerate() {
+            out[i] = outcomes[l];
+        }
+        start = end;
+    }
+    out
+}
+
+/// [`run_lanes`] compiled for the widest vector instructions the CPU has
+/// (chosen at run time: the engine's build targets baseline x86-64).
+fn run_lanes_dispatch<S: Real, const L: usize>(
+    setups: [&Setup<S>; L],
+    used: usize,
+    tables: &Tables<S>,
+) -> [CrashOutcome<S>; L] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512dq")
+            && std::arch::is_x86_feature_detected!("avx512vl")
+        {
+            // SAFETY: the features were just detected.
+            return unsafe { run_lanes_avx512(setups, used, tables) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: as above.
+            return unsafe { run_lanes_avx2(setups, used, tables) };
+        }
+    }
+    // No vector unit worth a third compiled copy of the step: one
+    // scenario at a time.
+    let mut out = [CrashOutcome::default(); L];
+    for l in 0..used {
+        out[l] = run_setup(setups[l], tables, 0, &mut |_, _, _| {});
+    }
+    out
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2")]
+unsafe fn run_lanes_avx512<S: Real, const L: usize>(
+    setups: [&Setup<S>; L],
+    used: usize,
+    tables: &Tables<S>,
+) -> [CrashOutcome<S>; L] {
+    run_lanes(setups, used, tables)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn run_lanes_avx2<S: Real, const L: usize>(
+    setups: [&Setup<S>; L],
+    used: usize,
+    tables: &Tables<S>,
+) -> [CrashOutcome<S>; L] {
+    run_lanes(setups, used, tables)
+}
+
+/// [`run_setup`] for `L` scenarios of one [`Setup::batch_key`] side by
+/// side; lanes `used..` are padding and their outcomes meaningless.
+#[inline(always)]
+fn run_lanes<S: Real, const L: usize>(
+    setups: [&Setup<S>; L],
+    used: usize,
+    tables: &Tables<S>,
+) -> [CrashOutcome<S>; L] {
+    let wide: Setup<Lanes<S, L>> = Gather::gather(setups);
+    let mut st = CrashState::initial(&wide);
+    let mut trig = Trig::of(&st);
+    let mut out = [CrashOutcome::default(); L];
+    let settle = wide.settle_steps;
+    if settle == 0 {
+        // No step runs before the trackers start: rare enough (settling is
+        // what makes the pulse start from rest) to run lane by lane.
+        for l in 0..used {
+            out[l] = run_setup(setups[l], tables, 0, &mut |_, _, _| {});
+        }
+        return out;
+    }
+    let mut tracker: Option<Tracker<Lanes<S, L>>> = None;
+    let mut live = [false; L];
+    let mut status = [STATUS_OK; L];
+    // Settling and the tracked steps in one loop: one copy of the step in
+    // the compiled code (two took twice the compile time for a few per
+    // cent, the report work settling does not need).
+    let mut end = settle;
+    let mut i = 0;
+    while i < end {
+        let rep = TrackedReport::of(&step_at(&wide, &mut st, tables, &trig));
+        trig = Trig::of(&st);
+        i += 1;
+        if i < settle {
+            continue;
+        }
+        let Some(tracker) = tracker.as_mut() else {
+            // The pulse onset: `run_setup`'s tracker and health check.
+            let started = Tracker::new(&wide, &st, &trig);
+            let mut steps = 0;
+            for l in 0..used {
+                let sl = st.lane(l);
+                status[l] = state_status(&sl);
+                if status[l] != STATUS_OK || setups[l].sim_steps == 0 {
+                    // `run_setup`'s loop body never runs for this lane.
+                    out[l] = started.outcome(l, status[l].max(state_status(&sl)));
+                } else {
+                    live[l] = true;
+                    steps = steps.max(setups[l].sim_steps);
+                }
+            }
+            end = settle + steps;
+            tracker = Some(started);
+            continue;
+        };
+        let k = i - settle - 1;
+        tracker.update(&wide, &st, &trig, &rep);
+        for l in 0..used {
+            if !live[l] {
+                continue;
+            }
+            let check = k % 64 == 63;
+            if check {
+                status[l] = state_status(&st.lane(l));
+            }
+            // Where `run_setup` leaves its loop: the last step, or the
+            // next step's health check failing.
+            if k + 1 == setups[l].sim_steps || status[l] != STATUS_OK {
+                let now = if check {
+                    status[l]
+                } else {
+                    status[l].max(state_status(&st.lane(l)))
+                };
+                out[l] = tracker.outcome(l, now);
+                live[l] = false;
+            }
+        }
+    }
+    out
+}

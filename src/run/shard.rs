@@ -1,0 +1,750 @@
+//! Sharded runs and their merge: `chairsim run --shard I/N` and
+//! `chairsim merge`.
+//!
+//! Exactness. A run folds its summary in two levels ([`crate::run::fold`]):
+//! each chunk's rows into a chunk summary, the chunks of a block in order
+//! into the block's summary, the blocks in order into the run's
+//! ([`Layout`]). The grouping
+//! depends on the layout alone, so a shard, which is a range of whole
+//! blocks, computes exactly the block summaries the unsharded run computes
+//! for those blocks, and writes them to its sidecar ([`SIDECAR`]) with
+//! every f64 bit for bit ([`crate::stats`]). [`merge_shards`] folds the
+//! sidecars' blocks in block order, which is the unsharded run's last
+//! level: the merged summary is the unsharded one, bit for bit, though the
+//! floating-point moment merges are not associative. Rows are concatenated
+//! in shard order, so `scenarios.csv` is the unsharded file byte for byte.
+//!
+//! The sidecar is JSON lines: first the shard's [`ShardMeta`] (what run it
+//! belongs to: [`RunIdentity`], and its blocks and scenarios), then one
+//! line per block in order: `{"block": k, "totals": …}`.
+
+use std::fs::File;
+use std::io::{BufRead, BufReader, Read, Write};
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use serde_json::{Value, json};
+
+use crate::error::{Error, Result};
+use crate::registry::OutputSpec;
+use crate::run::fold::{BlockTotals, Layout, SavedTotals};
+use crate::run::output::AtomicFile;
+use crate::run::source::Plan;
+use crate::stats::{StudySummary, selected_summary};
+use crate::study::{ModelKind, Study};
+
+/// A shard run's sidecar in its directory.
+pub const SIDECAR: &str = "shard.jsonl";
+
+/// The first field of a sidecar's first line.
+const SIDECAR_FORMAT: &str = "chairsim-shard-1";
+
+/// Slice `index` (0-based) of `count`: `--shard I/N`, 0 ≤ I < N.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    pub index: u64,
+    pub count: u64,
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        let bad = || format!("expected I/N with 0 <= I < N (e.g. 0/4 … 3/4), found \"{s}\"");
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let index: u64 = i.trim().parse().map_err(|_| bad())?;
+        let count: u64 = n.trim().parse().map_err(|_| bad())?;
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+/// The scenario indices a run simulates: `0..samples`, or shard `I/N`'s
+/// range of whole blocks (blocks `⌊I·B/N⌋..⌊(I+1)·B/N⌋` of the `B` blocks).
+/// Every shard holds at least one block: more shards than blocks is an
+/// error naming the most there can be.
+pub fn scenario_range(samples: u64, layout: Layout, shard: Option<Shard>) -> Result<Range<u64>> {
+    layout.check()?;
+    plan_range(&Plan::plain(samples, layout), layout, shard)
+}
+
+/// [`scenario_range`] over a chunk plan (a ranking design's chunks are
+/// whole base rows or trajectories, replicate by replicate): shard `I/N`
+/// is blocks `⌊I·B/N⌋..⌊(I+1)·B/N⌋` of the plan's `B` blocks.
+pub fn plan_range(plan: &Plan, layout: Layout, shard: Option<Shard>) -> Result<Range<u64>> {
+    layout.check()?;
+    let samples = plan.total();
+    let Some(sh) = shard else {
+        return Ok(0..samples);
+    };
+    let block = layout.block();
+    let blocks = plan.blocks();
+    if sh.count > blocks {
+        return Err(Error::input(
+            "command line",
+            "--shard",
+            format!(
+                "{} shards of {samples} scenarios: a shard is whole blocks of {block} scenarios and there are only {blocks}, so use at most {blocks} shard(s)",
+                sh.count
+            ),
+        ));
+    }
+    let at = |i: u64| (u128::from(i) * u128::from(blocks) / u128::from(sh.count)) as u64;
+    let (b0, b1) = (at(sh.index), at(sh.index + 1));
+    Ok(plan.block_start(b0)..plan.block_start(b1))
+}
+
+/// What a run's rows and summary depend on: shards of one run, and a
+/// checkpoint and its resumption, must agree on all of it (a shard on
+/// everything but its index).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunIdentity {
+    pub chairsim_version: String,
+    pub study: String,
+    /// [`Study::fingerprint`].
+    pub study_fingerprint: String,
+    pub model: String,
+    /// The selected outputs, by name.
+    pub outputs: Vec<String>,
+    pub samples: u64,
+    pub seed: u64,
+    pub precision: String,
+    /// The engine that simulates: "cpu" or "gpu".
+    pub backend: String,
+    pub chunk_size: u64,
+    pub block_chunks: u64,
+    /// The chunk plan's segments as (scenarios, chunk size) when it is not
+    /// one segment in chunks of `chunk_size` ([`Plan::segments`]: a ranking
+    /// design's replicates).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub segments: Vec<[u64; 2]>,
+    pub shard: Option<Shard>,
+}
+
+impl RunIdentity {
+    /// The identity of a run of `study`; `precision` and `backend` by name
+    /// ("f64", "cpu", …).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn new(
+        study: &Study,
+        outputs: &[usize],
+        samples: u64,
+        seed: u64,
+        precision: &str,
+        backend: &str,
+        layout: Layout,
+        plan: &Plan,
+        shard: Option<Shard>,
+    ) -> Self {
+        RunIdentity {
+            chairsim_version: env!("CARGO_PKG_VERSION").to_string(),
+            study: study.name.clone(),
+            study_fingerprint: study.fingerprint(),
+            model: study.model.name().to_string(),
+            outputs: outputs
+                .iter()
+                .map(|&o| study.output_specs()[o].name.to_string())
+                .collect(),
+            samples,
+            seed,
+            precision: precision.to_string(),
+            backend: backend.to_string(),
+            chunk_size: layout.chunk,
+            block_chunks: layout.block_chunks,
+            segments: plan.segments(layout),
+            shard,
+        }
+    }
+
+    /// The chunk plan of the run's scenarios.
+    pub(crate) fn plan(&self) -> Plan {
+        Plan::from_segments(self.samples, self.layout(), &self.segments)
+    }
+
+    pub(crate) fn layout(&self) -> Layout {
+        Layout {
+            chunk: self.chunk_size,
+            block_chunks: self.block_chunks,
+        }
+    }
+
+    /// `field: mine vs theirs` for each field that differs.
+    pub(crate) fn differences(&self, other: &Self) -> Vec<(String, String, String)> {
+        let (Value::Object(a), Value::Object(b)) = (json!(self), json!(other)) else {
+            unreachable!("a struct serialises to an object")
+        };
+        a.iter()
+            .filter(|(k, v)| b.get(*k) != Some(v))
+            .map(|(k, v)| {
+                let w = b.get(k).cloned().unwrap_or(Value::Null);
+                (k.clone(), v.to_string(), w.to_string())
+            })
+            .collect()
+    }
+}
+
+/// A shard run's slice, for [`crate::run::RunResult`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShardInfo {
+    pub shard: Shard,
+    /// Its block indices.
+    pub blocks: Range<u64>,
+    /// Its sidecar.
+    pub sidecar: PathBuf,
+}
+
+impl ShardInfo {
+    /// The manifest's `shard`.
+    pub(crate) fn to_json(&self, scenarios: &Range<u64>) -> Value {
+        json!({
+            "index": self.shard.index,
+            "count": self.shard.count,
+            "blocks": [self.blocks.start, self.blocks.end],
+            "scenarios": [scenarios.start, scenarios.end],
+        })
+    }
+}
+
+/// A sidecar's first line.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct ShardMeta {
+    format: String,
+    run: RunIdentity,
+    blocks: [u64; 2],
+    scenarios: [u64; 2],
+}
+
+/// One block line of a sidecar.
+#[derive(Serialize, Deserialize)]
+struct BlockLine {
+    block: u64,
+    totals: SavedTotals,
+}
+
+/// The sidecar's first line, newline included.
+pub(crate) fn meta_line(run: &RunIdentity, s: &ShardInfo, scenarios: &Range<u64>) -> String {
+    let meta = ShardMeta {
+        format: SIDECAR_FORMAT.to_string(),
+        run: run.clone(),
+        blocks: [s.blocks.start, s.blocks.end],
+        scenarios: [scenarios.start, scenarios.end],
+    };
+    let mut line = serde_json::to_string(&meta).expect("serialisable");
+    line.push('\n');
+    line
+}
+
+/// A block's sidecar line, newline included.
+pub(crate) fn block_line(block: u64, totals: &BlockTotals) -> Vec<u8> {
+    let mut line = serde_json::to_vec(&BlockLine {
+        block,
+        totals: totals.to_saved(),
+    })
+    .expect("serialisable");
+    line.push(b'\n');
+    line
+}
+
+/// What [`merge_shards`] wrote.
+#[derive(Clone, Debug)]
+pub struct MergeResult {
+    pub samples: u64,
+    pub shards: u64,
+    pub scenario_steps: u64,
+    pub summary: StudySummary,
+    pub clamped: Vec<u64>,
+    pub summary_json: Value,
+    pub scenarios_csv: PathBuf,
+    pub summary_path: PathBuf,
+    /// Things worth a look that do not stop the merge (GPU shards on
+    /// different adapters).
+    pub warnings: Vec<String>,
+}
+
+/// A shard directory's sidecar header.
+struct ShardDir {
+    dir: PathBuf,
+    meta: ShardMeta,
+}
+
+fn merge_err(at: &Path, field: &str, message: impl Into<String>) -> Error {
+    Error::input(at.display().to_string(), field, message)
+}
+
+fn read_meta(dir: &Path) -> Result<ShardDir> {
+    let path = dir.join(SIDECAR);
+    let file = File::open(&path).map_err(|e| {
+        if e.kind() == std::io::ErrorKind::NotFound {
+            merge_err(
+                dir,
+                SIDECAR,
+                format!(
+                    "not a finished shard: no {SIDECAR} (a run with --shard I/N writes it when it completes)"
+                ),
+            )
+        } else {
+            Error::io("cannot read", &path, e)
+        }
+    })?;
+    let mut first = String::new();
+    BufReader::new(file)
+        .read_line(&mut first)
+        .map_err(|e| Error::io("cannot read", &path, e))?;
+    let meta: ShardMeta = serde_json::from_str(&first).map_err(|e| {
+        merge_err(
+            &path,
+            "format",
+            format!("not a chairsim shard sidecar: {e}"),
+        )
+    })?;
+    if meta.format != SIDECAR_FORMAT {
+        return Err(merge_err(
+            &path,
+            "format",
+            format!("\"{}\", expected \"{SIDECAR_FORMAT}\"", meta.format),
+        ));
+    }
+    if meta.run.shard.is_none() {
+        return Err(merge_err(&path, "shard", "the sidecar names no shard"));
+    }
+    Ok(ShardDir {
+        dir: dir.to_path_buf(),
+        meta,
+    })
+}
+
+/// Copies a shard's rows (its scenarios.csv after the header) to `w`,
+/// checking its header against `header` and its row count; with `header`
+/// `None` (the first shard) writes its header first. Returns the header.
+fn copy_rows(dir: &Path, header: Option<&[u8]>, rows: u64, w: &mut dyn Write) -> Result<Vec<u8>> {
+    let path = dir.join("scenarios.csv");
+    let file = File::open(&path).map_err(|e| Error::io("cannot read", &path, e))?;
+    let mut r = BufReader::with_capacity(1 << 16, file);
+    let mut head = Vec::new();
+    r.read_until(b'\n', &mut head)
+        .map_err(|e| Error::io("cannot read", &path, e))?;
+    match header {
+        Some(h) if h != head.as_slice() => {
+            return Err(merge_err(
+                &path,
+                "header",
+                "the columns differ from the first shard's",
+            ));
+        }
+        Some(_) => {}
+        None => w
+            .write_all(&head)
+            .map_err(|e| Error::io("cannot write", "scenarios.csv", e))?,
+    }
+    let mut buf = vec![0u8; 1 << 16];
+    let mut lines = 0u64;
+    let mut last = b'\n';
+    loop {
+        let n = r
+            .read(&mut buf)
+            .map_err(|e| Error::io("cannot read", &path, e))?;
+        if n == 0 {
+            break;
+        }
+        lines += buf[..n].iter().filter(|&&b| b == b'\n').count() as u64;
+        last = buf[n - 1];
+        w.write_all(&buf[..n])
+            .map_err(|e| Error::io("cannot write", "scenarios.csv", e))?;
+    }
+    if lines != rows || last != b'\n' {
+        return Err(merge_err(
+            &path,
+            "rows",
+            format!("{lines} complete rows, the shard's sidecar says {rows}"),
+        ));
+    }
+    Ok(head)
+}
+
+/// Folds a shard's block lines, in order, into `total`; `next` is the
+/// block index expected first and is advanced.
+fn fold_blocks(
+    s: &ShardDir,
+    specs: &'static [OutputSpec],
+    dims: usize,
+    next: &mut u64,
+    total: &mut BlockTotals,
+) -> Result<()> {
+    let path = s.dir.join(SIDECAR);
+    let file = File::open(&path).map_err(|e| Error::io("cannot read", &path, e))?;
+    let mut lines = BufReader::with_capacity(1 << 16, file).lines().skip(1);
+    let [b0, b1] = s.meta.blocks;
+    for k in b0..b1 {
+        let line = match lines.next() {
+            Some(l) => l.map_err(|e| Error::io("cannot read", &path, e))?,
+            None => {
+                return Err(merge_err(
+                    &path,
+                    "block",
+                    format!(
+                        "block {k} missing (the shard has blocks {b0} to {})",
+                        b1 - 1
+                    ),
+                ));
+            }
+        };
+        let b: BlockLine = serde_json::from_str(&line)
+            .map_err(|e| merge_err(&path, "block", format!("block {k} unreadable: {e}")))?;
+        if b.block != *next {
+            return Err(merge_err(
+                &path,
+                "block",
+                format!("block {} where block {next} was expected", b.block),
+            ));
+        }
+        let t = BlockTotals::from_saved(specs, dims, b.totals)
+            .map_err(|e| merge_err(&path, "block", format!("block {k}: {e}")))?;
+        total.merge(&t);
+        *next += 1;
+    }
+    if lines.next().is_some() {
+        return Err(merge_err(
+            &path,
+            "block",
+            "more block lines than its blocks",
+        ));
+    }
+    Ok(())
+}
+
+/// Merges the shard directories of one sharded run into `out`: writes
+/// `out/scenarios.csv` (byte-identical to the unsharded run's) and
+/// `out/summary.json` (its summary, clamp counts and step count those of
+/// the unsharded run; the manifest sums the shards' wall times and lists
+/// them under `merged_from`). The shards are given in any order; they must
+/// be of the same run (study fingerprint, samples, seed, precision, engine,
+/// layout, shard count) and hold each index 0..N exactly once. Any error
+/// names the shard directory and what is wrong, and writes nothing.
+pub fn merge_shards(dirs: &[PathBuf], out: &Path) -> Result<MergeResult> {
+    if dirs.is_empty() {
+        return Err(Error::input(
+            "command line",
+            "DIR",
+            "no shard directories given",
+        ));
+    }
+    let mut shards = dirs
+        .iter()
+        .map(|d| read_meta(d))
+        .collect::<Result<Vec<_>>>()?;
+    let first_dir = shards[0].dir.clone();
+    let mut base = shards[0].meta.run.clone();
+    base.shard = None;
+    let count = shards[0].meta.run.shard.expect("checked").count;
+    for s in &shards[1..] {
+        let mut run = s.meta.run.clone();
+        run.shard = None;
+        let diffs = base.differences(&run);
+        if let Some((field, _, _)) = diffs.first() {
+            let all: Vec<String> = diffs
+                .iter()
+                .map(|(f, a, b)| format!("{f} {b} here, {a} in {}", first_dir.display()))
+                .collect();
+            return Err(merge_err(
+                &s.dir,
+                field,
+                format!("not a shard of the same run: {}", all.join("; ")),
+            ));
+        }
+        let c = s.meta.run.shard.expect("checked").count;
+        if c != count {
+            return Err(merge_err(
+                &s.dir,
+                "shard",
+                format!(
+                    "shard {} of {c}, but {} is a shard of {count}",
+                    s.meta.run.shard.expect("checked"),
+                    first_dir.display()
+                ),
+            ));
+        }
+    }
+    shards.sort_by_key(|s| s.meta.run.shard.expect("checked").index);
+    for w in shards.windows(2) {
+        if w[0].meta.run.shard == w[1].meta.run.shard {
+            return Err(merge_err(
+                &w[1].dir,
+                "shard",
+                format!(
+                    "shard {} given twice: also {}",
+                    w[1].meta.run.shard.expect("checked"),
+                    w[0].dir.display()
+                ),
+            ));
+        }
+    }
+    let have: Vec<u64> = shards
+        .iter()
+        .map(|s| s.meta.run.shard.expect("checked").index)
+        .collect();
+    let missing: Vec<String> = (0..count)
+        .filter(|i| !have.contains(i))
+        .map(|i| format!("{i}/{count}"))
+        .collect();
+    if !missing.is_empty() {
+        return Err(Error::input(
+            "command line",
+            "DIR",
+            format!(
+                "{} of {count} shards given: shard(s) {} missing",
+                shards.len(),
+                missing.join(", ")
+            ),
+        ));
+    }
+    let first = &shards[0];
+    // Each shard is the slice its index names.
+    let layout = base.layout();
+    let plan = base.plan();
+    if plan.total() != base.samples {
+        return Err(merge_err(
+            &first.dir.join(SIDECAR),
+            "segments",
+            "the chunk plan does not cover the study's scenarios",
+        ));
+    }
+    for s in &shards {
+        let want = plan_range(&plan, layout, s.meta.run.shard)?;
+        let blocks = [plan.block_of(want.start), plan.block_of(want.end - 1) + 1];
+        if s.meta.scenarios != [want.start, want.end] || s.meta.blocks != blocks {
+            return Err(merge_err(
+                &s.dir.join(SIDECAR),
+                "scenarios",
+                format!(
+                    "scenarios {:?} and blocks {:?}, but shard {} is scenarios {want:?}",
+                    s.meta.scenarios,
+                    s.meta.blocks,
+                    s.meta.run.shard.expect("checked")
+                ),
+            ));
+        }
+    }
+    // Never write over a shard being read.
+    let out_canon = out.canonicalize().ok();
+    for s in &shards {
+        if out_canon.is_some() && s.dir.canonicalize().ok() == out_canon {
+            return Err(merge_err(
+                out,
+                "--out",
+                "is one of the shard directories: merge into another directory",
+            ));
+        }
+    }
+    let model = match base.model.as_str() {
+        "crash" => ModelKind::Crash,
+        "ride" => ModelKind::Ride,
+        m => {
+            return Err(merge_err(
+                &first.dir,
+                "model",
+                format!("unknown model \"{m}\""),
+            ));
+        }
+    };
+    let specs = model.outputs();
+    let selected: Vec<usize> = base
+        .outputs
+        .iter()
+        .map(|name| specs.iter().position(|s| s.name == name))
+        .collect::<Option<_>>()
+        .ok_or_else(|| {
+            merge_err(
+                &first.dir,
+                "outputs",
+                "an output this chairsim does not know",
+            )
+        })?;
+    let template_path = first.dir.join("summary.json");
+    let template_text = std::fs::read_to_string(&template_path)
+        .map_err(|e| Error::io("cannot read", &template_path, e))?;
+    let mut template: Value = serde_json::from_str(&template_text)
+        .map_err(|e| merge_err(&template_path, "summary", format!("not valid JSON: {e}")))?;
+    let dims = template["varied"].as_array().map_or(0, Vec::len);
+
+    let created = !out.exists();
+    std::fs::create_dir_all(out).map_err(|e| Error::io("cannot create directory", out, e))?;
+    let r = write_merged(&shards, out, specs, &selected, dims, &mut template);
+    if r.is_err() && created {
+        let _ = std::fs::remove_dir(out);
+    }
+    r
+}
+
+fn write_merged(
+    shards: &[ShardDir],
+    out: &Path,
+    specs: &'static [OutputSpec],
+    selected: &[usize],
+    dims: usize,
+    template: &mut Value,
+) -> Result<MergeResult> {
+    let base = &shards[0].meta.run;
+    let csv_path = out.join("scenarios.csv");
+    let summary_path = out.join("summary.json");
+    let mut csv = AtomicFile::create(&csv_path)?;
+    let mut header: Option<Vec<u8>> = None;
+    let mut total = BlockTotals {
+        summary: StudySummary::for_outputs(specs),
+        steps: 0,
+        clamped: vec![0; dims],
+        scenarios: 0,
+    };
+    let mut next_block = 0u64;
+    let mut merged_from = Vec::new();
+    let (mut wall, mut threads) = (0.0f64, 0u64);
+    let mut adapters: Vec<String> = Vec::new();
+    for s in shards {
+        let [a, b] = s.meta.scenarios;
+        let head = copy_rows(&s.dir, header.as_deref(), b - a, &mut csv)?;
+        header.get_or_insert(head);
+        fold_blocks(s, specs, dims, &mut next_block, &mut total)?;
+        let path = s.dir.join("summary.json");
+        let m: Value = std::fs::read_to_string(&path)
+            .map_err(|e| Error::io("cannot read", &path, e))
+            .and_then(|t| {
+                serde_json::from_str(&t)
+                    .map_err(|e| merge_err(&path, "summary", format!("not valid JSON: {e}")))
+            })?;
+        let man = &m["manifest"];
+        let w = man["wall_time_s"].as_f64().unwrap_or(0.0);
+        let t = man["threads"].as_u64().unwrap_or(0);
+        wall += w;
+        threads = threads.max(t);
+        if let Some(ad) = man["adapter"].as_str()
+            && !adapters.iter().any(|x| x == ad)
+        {
+            adapters.push(ad.to_string());
+        }
+        merged_from.push(json!({
+            "dir": s.dir.display().to_string(),
+            "shard": s.meta.run.shard.expect("checked").to_string(),
+            "scenarios": s.meta.scenarios,
+            "threads": t,
+            "wall_time_s": w,
+            "adapter": man["adapter"],
+            "backend_note": man["backend_note"],
+            "resumed_at_scenario": man["resumed_at_scenario"],
+        }));
+    }
+    if total.scenarios != base.samples {
+        return Err(Error::input(
+            "command line",
+            "DIR",
+            format!(
+                "the shards hold {} scenarios, the study {}",
+                total.scenarios, base.samples
+            ),
+        ));
+    }
+    let mut warnings = Vec::new();
+    if adapters.len() > 1 {
+        warnings.push(format!(
+            "the GPU shards ran on different adapters ({}): their f32 results may differ in the last bits from one run's",
+            adapters.join(", ")
+        ));
+    }
+    // summary.json: the first shard's, with the whole run's statistics.
+    template["summary"] = selected_summary(selected, &total.summary);
+    if let Some(varied) = template["varied"].as_array_mut() {
+        for (v, &c) in varied.iter_mut().zip(&total.clamped) {
+            v["clamped_scenarios"] = json!(c);
+        }
+    }
+    template["samples"] = json!(base.samples);
+    let man = &mut template["manifest"];
+    man["shard"] = Value::Null;
+    man["resumed_at_scenario"] = Value::Null;
+    man["threads"] = json!(threads);
+    man["wall_time_s"] = json!(wall);
+    man["scenario_steps"] = json!(total.steps);
+    man["scenarios_per_s"] = json!(base.samples as f64 / wall.max(1e-12));
+    man["scenario_steps_per_s"] = json!(total.steps as f64 / wall.max(1e-12));
+    man["merged_from"] = Value::Array(merged_from);
+    let text = serde_json::to_string_pretty(&template).expect("JSON values serialise");
+    let mut json_file = AtomicFile::create(&summary_path)?;
+    json_file
+        .write_all(text.as_bytes())
+        .and_then(|_| json_file.write_all(b"\n"))
+        .map_err(|e| Error::io("cannot write", &summary_path, e))?;
+    csv.commit()?;
+    json_file.commit()?;
+    // OUT is now one whole run: a sidecar left there by a shard run would
+    // no longer describe its files.
+    let _ = std::fs::remove_file(out.join(SIDECAR));
+    Ok(MergeResult {
+        samples: base.samples,
+        shards: shards.len() as u64,
+        scenario_steps: total.steps,
+        summary: total.summary,
+        clamped: total.clamped,
+        summary_json: template.clone(),
+        scenarios_csv: csv_path,
+        summary_path,
+        warnings,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shard_parses_i_of_n() {
+        assert_eq!("2/4".parse::<Shard>(), Ok(Shard { index: 2, count: 4 }));
+        for bad in ["4/4", "1/0", "x/2", "3", "-1/2", "1/2/3"] {
+            assert!(bad.parse::<Shard>().is_err(), "{bad}");
+        }
+        assert_eq!(Shard { index: 0, count: 3 }.to_string(), "0/3");
+    }
+
+    #[test]
+    fn shards_are_contiguous_whole_blocks_covering_the_study() {
+        let layout = Layout {
+            chunk: 16,
+            block_chunks: 4,
+        };
+        for samples in [1u64, 63, 64, 65, 640, 1000, 4097] {
+            let blocks = samples.div_ceil(64);
+            for n in 1..=blocks.min(9) {
+                let mut at = 0;
+                for i in 0..n {
+                    let r = scenario_range(samples, layout, Some(Shard { index: i, count: n }))
+                        .unwrap();
+                    assert_eq!(r.start, at, "{samples} {i}/{n}");
+                    assert!(r.end > r.start, "an empty shard");
+                    assert!(r.start.is_multiple_of(64));
+                    assert!(r.end.is_multiple_of(64) || r.end == samples);
+                    at = r.end;
+                }
+                assert_eq!(at, samples);
+            }
+            let e = scenario_range(
+                samples,
+                layout,
+                Some(Shard {
+                    index: 0,
+                    count: blocks + 1,
+                }),
+            )
+            .unwrap_err();
+            assert!(
+                e.to_string().contains(&format!("at most {blocks} shard")),
+                "{e}"
+            );
+        }
+        assert_eq!(scenario_range(5, layout, None).unwrap(), 0..5);
+    }
+}
