@@ -943,7 +943,6 @@ const STUDY_KEYS: &[&str] = &[
     "candidates",
     "rank_outputs",
 ];
-const MODELS: &[&str] = &["crash", "ride"];
 /// The ranking designs' sampler names (beside [`Sampler::ALL`]).
 const DESIGN_SAMPLERS: &[&str] = &["saltelli", "morris"];
 const DEFAULT_SAMPLES: u64 = 1000;
@@ -1149,16 +1148,17 @@ impl Cx<'_> {
             study.name = self.string("study.name", v, "a string")?.to_string();
         }
         if let Some(v) = &s.model {
-            let m = self.string("study.model", v, "\"crash\" or \"ride\"")?;
-            match m {
-                "crash" => study.set_model(ModelKind::Crash),
-                "ride" => study.set_model(ModelKind::Ride),
-                other => {
+            let quoted: Vec<String> = ModelKind::names().map(|n| format!("\"{n}\"")).collect();
+            let m = self.string("study.model", v, &quoted.join(" or "))?;
+            match ModelKind::named(m) {
+                Some(kind) => study.set_model(kind),
+                None => {
                     return Err(self.err(
                         "study.model",
                         format!(
-                            "unknown model \"{other}\"; allowed \"crash\", \"ride\"{}",
-                            did_you_mean(other, MODELS.iter().copied())
+                            "unknown model \"{m}\"; allowed {}{}",
+                            quoted.join(", "),
+                            did_you_mean(m, ModelKind::names())
                         ),
                     ));
                 }

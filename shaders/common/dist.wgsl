@@ -1,4 +1,4 @@
-// Twin of src/dist.rs, the part the ride kernel's annoyance rate needs:
+// Twin of src/sampling/dist.rs, the part the ride kernel's annoyance rate needs:
 // the standard normal upper tail (`normal_sf`) by Cody's rational
 // approximations, with their coefficients, in f32 (the Rust twin's in f64).
 

@@ -1,4 +1,4 @@
-// Twin of src/rng.rs: Philox4x32-10 (Salmon et al. 2011, Random123) with
+// Twin of src/sampling/rng.rs: Philox4x32-10 (Salmon et al. 2011, Random123) with
 // 32-bit arithmetic only, and the cross-backend counter layout: key = [seed
 // lo, seed hi], counter = [index lo, index hi, dim, stream]. The same
 // (seed, index, dim, stream) gives the same bits on every backend.

@@ -1,4 +1,4 @@
-// Twin of src/model/vec2.rs. The model's planar vector (x forward, z up) is
+// Twin of src/num/vec2.rs. The model's planar vector (x forward, z up) is
 // WGSL's vec2<f32> with .y standing for z. Dot products and norms are spelt
 // out as in the Rust twin (x·x + z·z, then sqrt) rather than through the
 // dot() and length() builtins, so both sides round the same expression.

@@ -1,4 +1,4 @@
-// Twin of src/model/dynamics.rs: equations of motion and the fixed-step
+// Twin of src/models/crash/dynamics.rs: equations of motion and the fixed-step
 // integrator, function for function.
 //
 // Differences of form, not of arithmetic: WGSL has no references into

@@ -1,4 +1,4 @@
-// Twin of src/model/geometry.rs: from one scenario's CrashParams to the
+// Twin of src/models/crash/geometry.rs: from one scenario's CrashParams to the
 // derived constants the step uses. Runs once per invocation.
 //
 // Constants are abstract floats, so a product of constants folds in f64 and

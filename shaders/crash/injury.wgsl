@@ -1,4 +1,4 @@
-// Twin of src/injury.rs: streaming HIC15, HIC36, 3 ms clip and peak of the
+// Twin of src/models/crash/injury.rs: streaming HIC15, HIC36, 3 ms clip and peak of the
 // resultant head acceleration, fed one 0.5 ms bin average at a time. Same
 // layout as HeadInjury<f32> (checked by tests/suite/gpu.rs), same loop, same
 // rounding order.

@@ -1,7 +1,7 @@
-// Twin of src/model/mod.rs: the outcome tracker and the scenario loop
+// Twin of src/models/crash/mod.rs: the outcome tracker and the scenario loop
 // (settle, then integrate from the pulse onset), and the crash model's side
 // of the kernel protocol (shaders/common/kernel.wgsl): its host-shared
-// globals and progress (src/gpu/crash.rs), its hooks, and the `probe` entry
+// globals and progress (src/models/crash/gpu.rs), its hooks, and the `probe` entry
 // point. One invocation per scenario.
 
 // Host-shared: mirrors `chairsim::gpu::CrashGlobals` (checked by

@@ -1,4 +1,4 @@
-// Twin of src/model/outcome.rs: one scenario's outcome, every field f32
+// Twin of src/models/crash/outcome.rs: one scenario's outcome, every field f32
 // (booleans 0/1, labels as codes), in CRASH_OUTPUTS order. tests/suite/gpu.rs
 // checks names, offsets and size against CrashOutcome<f32>.
 

@@ -1,4 +1,4 @@
-// Twin of src/params.rs: the per-scenario parameters, one f32 per field in
+// Twin of src/models/crash/params.rs: the per-scenario parameters, one f32 per field in
 // registry order (CRASH_PARAMS). tests/suite/gpu.rs checks every name and offset
 // against the Rust struct, so the two cannot drift.
 

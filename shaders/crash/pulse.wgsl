@@ -1,4 +1,4 @@
-// Twin of src/model/pulse.rs: the crash pulse a_T(t), m/s², t from the onset.
+// Twin of src/models/crash/pulse.rs: the crash pulse a_T(t), m/s², t from the onset.
 //
 // The study's tables live in one storage buffer `tables` (bound by
 // common/kernel.wgsl): pulse times, pulse decelerations (`globals.n_pulse`

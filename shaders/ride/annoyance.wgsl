@@ -1,5 +1,5 @@
 // Twin of src/comfort/annoyance.rs, the part RideOutcome's reduction
-// (src/ride/mod.rs `finish`) calls: the annoyance rate (`Annoyance::rate`
+// (src/models/ride/mod.rs `finish`) calls: the annoyance rate (`Annoyance::rate`
 // for Annoyance::LUO_2023) and the standard normal density it needs; the
 // upper tail is normal_sf (shaders/common/dist.wgsl). The Rust twin runs in
 // f64, this in f32: they agree to f32 rounding.

@@ -1,4 +1,4 @@
-// Twin of src/ride/dynamics.rs: the forces, the semi-implicit Euler step
+// Twin of src/models/ride/dynamics.rs: the forces, the semi-implicit Euler step
 // and the in-step weighting, on the invocation's private state `st` and
 // its set-up setups[si]. Not mirrored: mechanical_energy (tests and traces
 // only).

@@ -1,4 +1,4 @@
-// Twin of src/ride/filter.rs: the ISO 2631-1 weightings as streaming
+// Twin of src/models/ride/filter.rs: the ISO 2631-1 weightings as streaming
 // biquads (transposed direct form II), coefficients designed on the host
 // in f64 and cast. Mirrors `StreamingWeighting<f32>` (tests/suite/ride_gpu.rs).
 

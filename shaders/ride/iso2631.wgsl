@@ -1,5 +1,5 @@
 // Twin of src/comfort/iso2631.rs, the part RideOutcome's reduction
-// (src/ride/mod.rs `finish`) calls: the ISO 2631-1 total value
+// (src/models/ride/mod.rs `finish`) calls: the ISO 2631-1 total value
 // (`total_value`) and Luo et al.'s comfort classes (`comfort_class`,
 // `ComfortClass::contains`). The Rust twins run in f64 on the f32 run's
 // sums; these run in f32, so they agree to f32 rounding (and a class can

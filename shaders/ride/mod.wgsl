@@ -1,7 +1,7 @@
-// Twin of src/ride/mod.rs: the tracker, the health check, the scenario loop
+// Twin of src/models/ride/mod.rs: the tracker, the health check, the scenario loop
 // (run_setup) and the outcome reduction (finish), and the ride model's side
 // of the kernel protocol (shaders/common/kernel.wgsl): its host-shared
-// globals, limits and progress (src/gpu/ride.rs) and its hooks. One
+// globals, limits and progress (src/models/ride/gpu.rs) and its hooks. One
 // invocation per scenario.
 
 // Host-shared: mirrors `chairsim::gpu::RideGlobals` (tests/suite/ride_gpu.rs).

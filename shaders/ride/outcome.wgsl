@@ -1,4 +1,4 @@
-// Twin of src/ride/outcome.rs: one ride scenario's outcome, every field
+// Twin of src/models/ride/outcome.rs: one ride scenario's outcome, every field
 // f32 (booleans 0/1, labels as codes), in RIDE_OUTPUTS order.
 // tests/suite/ride_gpu.rs checks names, offsets and size against
 // RideOutcome<f32>.

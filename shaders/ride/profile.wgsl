@@ -1,4 +1,4 @@
-// Twin of src/ride/profile.rs: the polyline (a built-in track of the
+// Twin of src/models/ride/profile.rs: the polyline (a built-in track of the
 // set-up, mirroring `chairsim::gpu::GpuPolyline`) and the exact
 // wheel-radius envelope. WGSL has no slices: a `Line` names which polyline
 // a function reads, and xs(line, i) / zs(line, i) stand for Rust's xs[i] /

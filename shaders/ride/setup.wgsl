@@ -1,4 +1,4 @@
-// Twin of src/ride/setup.rs, the part the step reads: the set-up itself is
+// Twin of src/models/ride/setup.rs, the part the step reads: the set-up itself is
 // derived on the host in f64 (RideSetup::new, static equilibrium, matrices,
 // built-in road polylines) and cast to f32 exactly as the CPU engine casts
 // it. The structs mirror the host-shared `chairsim::gpu::GpuRideSetup`,

@@ -399,16 +399,7 @@ fn write_run_summary(
     if let Some(at) = r.resumed_at {
         writeln!(w, "  resumed at scenario {at} from the checkpoint")?;
     }
-    if let Some(status) = r.summary.status_counts() {
-        let parts: Vec<String> = status
-            .labels
-            .iter()
-            .zip(&status.counts)
-            .filter(|(_, c)| **c > 0)
-            .map(|(l, c)| format!("{l} {c}"))
-            .collect();
-        writeln!(w, "  status: {}", parts.join(", "))?;
-    }
+    write_status_line(w, &r.summary)?;
     let selected = |name: &str| {
         study
             .outputs
@@ -458,20 +449,7 @@ fn write_run_summary(
     if !probs.is_empty() {
         writeln!(w, "  {}", probs.join("   "))?;
     }
-    let clamped: Vec<String> = study
-        .varied
-        .iter()
-        .zip(&r.clamped)
-        .filter(|(_, n)| **n > 0)
-        .map(|(v, n)| format!("{} {n}", v.name))
-        .collect();
-    if !clamped.is_empty() {
-        writeln!(
-            w,
-            "  scenarios clamped into the valid range: {}",
-            clamped.join(", ")
-        )?;
-    }
+    write_clamped_line(w, study, &r.clamped)?;
     writeln!(
         w,
         "  wrote {} and {}{}",
@@ -482,6 +460,48 @@ fn write_run_summary(
             None => String::new(),
         }
     )
+}
+
+/// The run's status counts (those above zero), one line.
+pub(crate) fn write_status_line(
+    w: &mut impl Write,
+    summary: &chairsim::stats::StudySummary,
+) -> std::io::Result<()> {
+    if let Some(status) = summary.status_counts() {
+        let parts: Vec<String> = status
+            .labels
+            .iter()
+            .zip(&status.counts)
+            .filter(|(_, c)| **c > 0)
+            .map(|(l, c)| format!("{l} {c}"))
+            .collect();
+        writeln!(w, "  status: {}", parts.join(", "))?;
+    }
+    Ok(())
+}
+
+/// How many scenarios each varied parameter clamped into its valid range
+/// (those above zero), one line.
+pub(crate) fn write_clamped_line(
+    w: &mut impl Write,
+    study: &Study,
+    clamped: &[u64],
+) -> std::io::Result<()> {
+    let clamped: Vec<String> = study
+        .varied
+        .iter()
+        .zip(clamped)
+        .filter(|(_, n)| **n > 0)
+        .map(|(v, n)| format!("{} {n}", v.name))
+        .collect();
+    if !clamped.is_empty() {
+        writeln!(
+            w,
+            "  scenarios clamped into the valid range: {}",
+            clamped.join(", ")
+        )?;
+    }
+    Ok(())
 }
 
 // ---------------------------------------------------------------------------

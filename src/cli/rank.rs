@@ -145,30 +145,8 @@ fn write_run_summary(
             }
         )?;
     }
-    if let Some(status) = r.summary.status_counts() {
-        let parts: Vec<String> = status
-            .labels
-            .iter()
-            .zip(&status.counts)
-            .filter(|(_, c)| **c > 0)
-            .map(|(l, c)| format!("{l} {c}"))
-            .collect();
-        writeln!(w, "  status: {}", parts.join(", "))?;
-    }
-    let clamped: Vec<String> = study
-        .varied
-        .iter()
-        .zip(&r.clamped)
-        .filter(|(_, n)| **n > 0)
-        .map(|(v, n)| format!("{} {n}", v.name))
-        .collect();
-    if !clamped.is_empty() {
-        writeln!(
-            w,
-            "  scenarios clamped into the valid range: {}",
-            clamped.join(", ")
-        )?;
-    }
+    super::write_status_line(w, &r.summary)?;
+    super::write_clamped_line(w, study, &r.clamped)?;
     write_ranking(w, &r.ranking)?;
     writeln!(
         w,

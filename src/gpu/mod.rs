@@ -17,9 +17,9 @@
 //! (bindings, `Dispatch`, `Run`, slices, faults, the canary, the `simulate`
 //! entry point), written once; `vec2.wgsl`; `philox.wgsl`; `dist.wgsl` — and
 //! `crash/` and `ride/` one file per Rust module they mirror, named like it
-//! (`crash/dynamics.wgsl` ↔ `src/model/dynamics.rs`, `ride/setup.wgsl` ↔
-//! `src/ride/setup.rs`, `crash/injury.wgsl` ↔ `src/injury.rs`,
-//! `common/philox.wgsl` ↔ `src/rng.rs`, …; [`shaders::ShaderFile::twin`]).
+//! (`crash/dynamics.wgsl` ↔ `src/models/crash/dynamics.rs`, `ride/setup.wgsl` ↔
+//! `src/models/ride/setup.rs`, `crash/injury.wgsl` ↔ `src/models/crash/injury.rs`,
+//! `common/philox.wgsl` ↔ `src/sampling/rng.rs`, …; [`shaders::ShaderFile::twin`]).
 //! Each WGSL function has a same-named Rust twin (`setup` ↔ `Setup::new`,
 //! `contact_force`, `edge_contact`, `face_probe`, `box_depth`, `box_clear`,
 //! `obstacle_contact`, `tether_force`, `joint_torque`, `cholesky_factor`,

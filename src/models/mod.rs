@@ -126,10 +126,17 @@ impl ModelKind {
     /// The model a summary.json's `model` names; the crash model when it
     /// names none (or one unknown).
     pub fn named_or_crash(name: Option<&str>) -> ModelKind {
-        match name {
-            Some("ride") => ModelKind::Ride,
-            _ => ModelKind::Crash,
-        }
+        name.and_then(ModelKind::named).unwrap_or(ModelKind::Crash)
+    }
+
+    /// The model a study file's `model` names (its registry's name).
+    pub fn named(name: &str) -> Option<ModelKind> {
+        ModelKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// Every model's name, in registry order.
+    pub fn names() -> impl Iterator<Item = &'static str> {
+        ModelKind::ALL.into_iter().map(ModelKind::name)
     }
 
     /// Looks a parameter up by name, file parameters included.

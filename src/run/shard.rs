@@ -543,16 +543,12 @@ pub fn merge_shards(dirs: &[PathBuf], out: &Path) -> Result<MergeResult> {
             ));
         }
     }
-    let model = match base.model.as_str() {
-        "crash" => ModelKind::Crash,
-        "ride" => ModelKind::Ride,
-        m => {
-            return Err(merge_err(
-                &first.dir,
-                "model",
-                format!("unknown model \"{m}\""),
-            ));
-        }
+    let Some(model) = ModelKind::named(&base.model) else {
+        return Err(merge_err(
+            &first.dir,
+            "model",
+            format!("unknown model \"{}\"", base.model),
+        ));
     };
     let specs = model.outputs();
     let selected: Vec<usize> = base

@@ -1,4 +1,4 @@
-//! Physics tests of the ride model (src/ride, docs/ride.md §8): statics,
+//! Physics tests of the ride model (src/models/ride, docs/ride.md §8): statics,
 //! a natural frequency, the wheel-radius filter against closed forms and a
 //! brute-force dilation, energy, the nominal Luo et al. runs, monotonic
 //! trends, dt convergence, f32 against f64, roll from one-sided obstacles,

@@ -27,7 +27,7 @@
 //! running sums of squares.
 
 // Index loops are kept on purpose: this file is written shader-style, like
-// src/model/dynamics.rs, so it can be diffed against a WGSL twin.
+// src/models/crash/dynamics.rs, so it can be diffed against a WGSL twin.
 #![allow(clippy::needless_range_loop)]
 
 use super::RideTables;
