@@ -243,3 +243,115 @@ pub(crate) fn assert_defaults_in_range(specs: &[ParamSpec], default: impl Fn(&st
         }
     }
 }
+
+/// A model's parameter registry and its per-scenario struct, from one table:
+/// `$params` (`&[ParamSpec]`, struct order) and the `#[repr(C)]` struct
+/// `$name<T>` (one `T` per parameter, so no padding: the WGSL kernel mirrors
+/// it field for field), with `defaults`, `get`, `set`, `cast` and `to_f64`.
+/// Each row: `field: kind, "unit", default, [min, max], [typical_min,
+/// typical_max], "doc";`.
+macro_rules! param_registry {
+    (
+        $(#[$smeta:meta])* struct $name:ident;
+        $(#[$cmeta:meta])* const $params:ident;
+        $( $field:ident : $kind:expr, $unit:literal, $default:expr, [$min:expr, $max:expr], [$tmin:expr, $tmax:expr], $doc:literal; )*
+    ) => {
+        $(#[$smeta])*
+        #[repr(C)]
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct $name<T> {
+            $( #[doc = $doc] pub $field: T, )*
+        }
+
+        $(#[$cmeta])*
+        pub const $params: &[$crate::registry::ParamSpec] = &[
+            $( $crate::registry::ParamSpec {
+                name: stringify!($field),
+                unit: $unit,
+                kind: $kind,
+                default: $default as f64,
+                min: $min as f64,
+                max: $max as f64,
+                typical_min: $tmin as f64,
+                typical_max: $tmax as f64,
+                doc: $doc,
+            }, )*
+        ];
+
+        impl $name<f64> {
+            /// Every parameter at its default.
+            pub fn defaults() -> Self {
+                Self { $( $field: $default as f64, )* }
+            }
+
+            /// The value of the named parameter.
+            pub fn get(&self, name: &str) -> Option<f64> {
+                match name {
+                    $( stringify!($field) => Some(self.$field), )*
+                    _ => None,
+                }
+            }
+
+            /// Sets the named parameter; `false` when no such parameter exists.
+            pub fn set(&mut self, name: &str, value: f64) -> bool {
+                match name {
+                    $( stringify!($field) => { self.$field = value; true } )*
+                    _ => false,
+                }
+            }
+
+            /// Converts to the engine's float type (f64 reference or f32 GPU).
+            pub fn cast<T: $crate::num::real::Real>(&self) -> $name<T> {
+                $name { $( $field: T::of(self.$field), )* }
+            }
+        }
+
+        impl<T: $crate::num::real::Real> $name<T> {
+            /// Back to f64, for reporting.
+            pub fn to_f64(&self) -> $name<f64> {
+                $name { $( $field: self.$field.f64(), )* }
+            }
+        }
+    };
+}
+pub(crate) use param_registry;
+
+/// A model's output registry and its per-scenario outcome struct, from one
+/// table: `$outputs` (`&[OutputSpec]`, struct order) and the `#[repr(C)]`
+/// struct `$name<T>` (every field `T`: booleans 0/1, labels as codes; no
+/// padding, mirrored field for field in WGSL), with `values`. Each row:
+/// `field: kind, "unit", "doc";`, or `... "doc" => headline;` for an output
+/// the summaries show or ranking ranks by default ([`Headline`]).
+macro_rules! output_registry {
+    (
+        $(#[$smeta:meta])* struct $name:ident;
+        $(#[$cmeta:meta])* const $outputs:ident;
+        $( $field:ident : $kind:expr, $unit:literal, $doc:literal $(=> $headline:expr)?; )*
+    ) => {
+        $(#[$smeta])*
+        #[repr(C)]
+        #[derive(Clone, Copy, Debug, Default, PartialEq)]
+        pub struct $name<T> {
+            $( #[doc = $doc] pub $field: T, )*
+        }
+
+        $(#[$cmeta])*
+        pub const $outputs: &[$crate::registry::OutputSpec] = &[
+            $( $crate::registry::OutputSpec {
+                name: stringify!($field),
+                unit: $unit,
+                kind: $kind,
+                doc: $doc,
+                headline: $crate::registry::Headline::given(&[$( $headline )?]),
+            }, )*
+        ];
+
+        impl<T: $crate::num::real::Real> $name<T> {
+            /// The outcome as f64 values in registry order.
+            pub fn values(&self) -> [f64; $outputs.len()] {
+                [ $( self.$field.f64(), )* ]
+            }
+        }
+    };
+}
+pub(crate) use output_registry;

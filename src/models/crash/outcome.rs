@@ -2,8 +2,7 @@
 //! interface, docs/brief.md §2) and the `#[repr(C)]` outcome struct the engines
 //! write and the WGSL kernel mirrors.
 
-use crate::num::real::Real;
-use crate::registry::{Headline, OutputKind, OutputSpec};
+use crate::registry::{Headline, OutputKind, OutputSpec, output_registry};
 
 /// Labels of `contact_part`, in code order.
 pub const CONTACT_PARTS: &[&str] = &[
@@ -23,37 +22,11 @@ pub const STATUS_OK: u32 = 0;
 pub const STATUS_NONFINITE: u32 = 1;
 pub const STATUS_UNSTABLE: u32 = 2;
 
-macro_rules! crash_outputs {
-    ($( $field:ident : $kind:expr, $unit:literal, $doc:literal $(=> $headline:expr)?; )*) => {
-        /// One scenario's outcome. Every field is `T` (booleans 0/1, labels as
-        /// codes) so the struct has no padding and mirrors WGSL field for field.
-        #[repr(C)]
-        #[derive(Clone, Copy, Debug, Default, PartialEq)]
-        pub struct CrashOutcome<T> {
-            $( #[doc = $doc] pub $field: T, )*
-        }
-
-        /// The crash model's outputs, in struct order.
-        pub const CRASH_OUTPUTS: &[OutputSpec] = &[
-            $( OutputSpec {
-                name: stringify!($field),
-                unit: $unit,
-                kind: $kind,
-                doc: $doc,
-                headline: Headline::given(&[$( $headline )?]),
-            }, )*
-        ];
-
-        impl<T: Real> CrashOutcome<T> {
-            /// The outcome as f64 values in [`CRASH_OUTPUTS`] order.
-            pub fn values(&self) -> [f64; CRASH_OUTPUTS.len()] {
-                [ $( self.$field.f64(), )* ]
-            }
-        }
-    };
-}
-
-crash_outputs! {
+output_registry! {
+    /// One scenario's outcome, mirrored field for field by the WGSL kernel.
+    struct CrashOutcome;
+    /// The crash model's outputs, in struct order.
+    const CRASH_OUTPUTS;
     head_excursion_m: OutputKind::Real, "m",
         "Maximum forward displacement of the head centre of gravity in the vehicle frame."
         => Headline::quantiles(1).ranked(1);
@@ -73,7 +46,7 @@ crash_outputs! {
     wheelchair_pitch_max_deg: OutputKind::Real, "deg",
         "Wheelchair pitch of largest magnitude from its initial pitch, signed (positive nose-down, toward the occupant's front).";
     tipped: OutputKind::Bool, "bool",
-        "The wheelchair pitched past its static tip-over angle, or its frame struck the floor."
+        "A wheel (the rear wheels or the castors) lifted more than 50 mm off the floor at some time: a wheelie that came back down counts as well as a tip-over."
         => Headline::probability(2);
     ejected: OutputKind::Bool, "bool",
         "The occupant's ischial contact slid off the seat front edge."

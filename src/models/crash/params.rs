@@ -12,7 +12,7 @@
 //! per-scenario numbers: they are loaded once per study into [`crate::models::crash::Tables`].
 
 use crate::num::real::Real;
-use crate::registry::{Kind, ParamSpec};
+use crate::registry::{Kind, ParamSpec, param_registry};
 
 const OCCUPANT_MODELS: &[&str] = &["articulated", "rigid"];
 const TIEDOWNS: &[&str] = &["none", "straps", "docking"];
@@ -36,70 +36,12 @@ pub const PULSE_RECT: u32 = 2;
 pub const PULSE_TRAPEZOID: u32 = 3;
 pub const PULSE_FILE: u32 = 4;
 
-macro_rules! crash_params {
-    ($( $field:ident : $kind:expr, $unit:literal, $default:expr, [$min:expr, $max:expr], [$tmin:expr, $tmax:expr], $doc:literal; )*) => {
-        /// Per-scenario crash parameters, one scalar per field in registry
-        /// order. `#[repr(C)]` and all fields of one type, so the struct has
-        /// no padding and is mirrored field for field by the WGSL kernel.
-        #[repr(C)]
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct CrashParams<T> {
-            $( #[doc = $doc] pub $field: T, )*
-        }
-
-        /// The crash model's numeric parameters, in struct order.
-        pub const CRASH_PARAMS: &[ParamSpec] = &[
-            $( ParamSpec {
-                name: stringify!($field),
-                unit: $unit,
-                kind: $kind,
-                default: $default as f64,
-                min: $min as f64,
-                max: $max as f64,
-                typical_min: $tmin as f64,
-                typical_max: $tmax as f64,
-                doc: $doc,
-            }, )*
-        ];
-
-        impl CrashParams<f64> {
-            /// Every parameter at its default.
-            pub fn defaults() -> Self {
-                Self { $( $field: $default as f64, )* }
-            }
-
-            /// The value of the named parameter.
-            pub fn get(&self, name: &str) -> Option<f64> {
-                match name {
-                    $( stringify!($field) => Some(self.$field), )*
-                    _ => None,
-                }
-            }
-
-            /// Sets the named parameter; `false` when no such parameter exists.
-            pub fn set(&mut self, name: &str, value: f64) -> bool {
-                match name {
-                    $( stringify!($field) => { self.$field = value; true } )*
-                    _ => false,
-                }
-            }
-
-            /// Converts to the engine's float type (f64 reference or f32 GPU).
-            pub fn cast<T: Real>(&self) -> CrashParams<T> {
-                CrashParams { $( $field: T::of(self.$field), )* }
-            }
-        }
-
-        impl<T: Real> CrashParams<T> {
-            /// Back to f64, for reporting.
-            pub fn to_f64(&self) -> CrashParams<f64> {
-                CrashParams { $( $field: self.$field.f64(), )* }
-            }
-        }
-    };
-}
-
-crash_params! {
+param_registry! {
+    /// Per-scenario crash parameters, one scalar per field in registry
+    /// order, mirrored field for field by the WGSL kernel.
+    struct CrashParams;
+    /// The crash model's numeric parameters, in struct order.
+    const CRASH_PARAMS;
     occupant_model: Kind::Choice(OCCUPANT_MODELS), "choice", 0, [0, 1], [0, 1],
         "Occupant idealisation: \"articulated\" (pelvis+thighs, torso, head, shanks+feet) or \"rigid\" (Matsika et al.'s single rigid body).";
     occupant_mass_kg: Kind::Real, "kg", 78, [30, 200], [50, 115],

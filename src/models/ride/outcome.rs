@@ -4,8 +4,7 @@
 //! [`OutputKind`] ([`crate::registry`]).
 
 use crate::comfort::ComfortClass;
-use crate::num::real::Real;
-use crate::registry::{Headline, OutputKind, OutputSpec};
+use crate::registry::{Headline, OutputKind, OutputSpec, output_registry};
 
 /// Labels of `comfort_class`, in code order: [`ComfortClass::ALL`]'s labels
 /// (Luo et al. Table 1, least severe first).
@@ -31,37 +30,11 @@ pub const STATUS_UNSTABLE: u32 = 2;
 /// `profile = "file"` without a loaded table.
 pub const STATUS_NO_PROFILE: u32 = 3;
 
-macro_rules! ride_outputs {
-    ($( $field:ident : $kind:expr, $unit:literal, $doc:literal $(=> $headline:expr)?; )*) => {
-        /// One ride scenario's outcome. Every field is `T` (booleans 0/1,
-        /// labels as codes): no padding, mirrored field for field in WGSL.
-        #[repr(C)]
-        #[derive(Clone, Copy, Debug, Default, PartialEq)]
-        pub struct RideOutcome<T> {
-            $( #[doc = $doc] pub $field: T, )*
-        }
-
-        /// The ride model's outputs, in struct order.
-        pub const RIDE_OUTPUTS: &[OutputSpec] = &[
-            $( OutputSpec {
-                name: stringify!($field),
-                unit: $unit,
-                kind: $kind,
-                doc: $doc,
-                headline: Headline::given(&[$( $headline )?]),
-            }, )*
-        ];
-
-        impl<T: Real> RideOutcome<T> {
-            /// The outcome as f64 values in [`RIDE_OUTPUTS`] order.
-            pub fn values(&self) -> [f64; RIDE_OUTPUTS.len()] {
-                [ $( self.$field.f64(), )* ]
-            }
-        }
-    };
-}
-
-ride_outputs! {
+output_registry! {
+    /// One ride scenario's outcome, mirrored field for field by the WGSL kernel.
+    struct RideOutcome;
+    /// The ride model's outputs, in struct order.
+    const RIDE_OUTPUTS;
     chest_awx: OutputKind::Real, "m/s^2",
         "Chest fore-aft (x) acceleration, Wd-weighted RMS over the record.";
     chest_awy: OutputKind::Real, "m/s^2",

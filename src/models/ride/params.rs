@@ -15,7 +15,7 @@
 //! loaded once per study into [`super::RideTables`].
 
 use crate::num::real::Real;
-use crate::registry::{Kind, ParamSpec};
+use crate::registry::{Kind, ParamSpec, param_registry};
 
 /// Values of `profile`.
 pub const PROFILES: &[&str] = &["ditch", "step", "combined", "file", "flat"];
@@ -41,70 +41,12 @@ pub const ACCEL_STRAPDOWN: u32 = 1;
 /// not what the table sums to).
 pub const TABLE3_MASS_KG: f64 = 59.555;
 
-macro_rules! ride_params {
-    ($( $field:ident : $kind:expr, $unit:literal, $default:expr, [$min:expr, $max:expr], [$tmin:expr, $tmax:expr], $doc:literal; )*) => {
-        /// Per-scenario ride parameters, one scalar per field in registry
-        /// order. `#[repr(C)]` and all fields of one type, so the struct has
-        /// no padding and a WGSL kernel can mirror it field for field.
-        #[repr(C)]
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct RideParams<T> {
-            $( #[doc = $doc] pub $field: T, )*
-        }
-
-        /// The ride model's numeric parameters, in struct order.
-        pub const RIDE_PARAMS: &[ParamSpec] = &[
-            $( ParamSpec {
-                name: stringify!($field),
-                unit: $unit,
-                kind: $kind,
-                default: $default as f64,
-                min: $min as f64,
-                max: $max as f64,
-                typical_min: $tmin as f64,
-                typical_max: $tmax as f64,
-                doc: $doc,
-            }, )*
-        ];
-
-        impl RideParams<f64> {
-            /// Every parameter at its default.
-            pub fn defaults() -> Self {
-                Self { $( $field: $default as f64, )* }
-            }
-
-            /// The value of the named parameter.
-            pub fn get(&self, name: &str) -> Option<f64> {
-                match name {
-                    $( stringify!($field) => Some(self.$field), )*
-                    _ => None,
-                }
-            }
-
-            /// Sets the named parameter; `false` when no such parameter exists.
-            pub fn set(&mut self, name: &str, value: f64) -> bool {
-                match name {
-                    $( stringify!($field) => { self.$field = value; true } )*
-                    _ => false,
-                }
-            }
-
-            /// Converts to the engine's float type (f64 reference or f32 GPU).
-            pub fn cast<T: Real>(&self) -> RideParams<T> {
-                RideParams { $( $field: T::of(self.$field), )* }
-            }
-        }
-
-        impl<T: Real> RideParams<T> {
-            /// Back to f64, for reporting.
-            pub fn to_f64(&self) -> RideParams<f64> {
-                RideParams { $( $field: self.$field.f64(), )* }
-            }
-        }
-    };
-}
-
-ride_params! {
+param_registry! {
+    /// Per-scenario ride parameters, one scalar per field in registry
+    /// order, mirrored field for field by the WGSL kernel.
+    struct RideParams;
+    /// The ride model's numeric parameters, in struct order.
+    const RIDE_PARAMS;
     profile: Kind::Choice(PROFILES), "choice", 0, [0, 4], [0, 4],
         "Road profile: Luo et al. §5.1's \"ditch\" or \"step\", \"combined\" (the ditch road continuing into the step road), \"file\" (profile_file, one table per wheel track) or \"flat\".";
     obstacle_side: Kind::Choice(OBSTACLE_SIDES), "choice", 0, [0, 2], [0, 2],
