@@ -220,6 +220,7 @@ fn contact_force(
     vt: f32,
     law: ContactLaw,
     max_depth: f32,
+    shell_k: f32,
     slot: u32,
 ) -> vec2<f32> {
     if depth <= 0.0 || depth > max_depth {
@@ -227,7 +228,16 @@ fn contact_force(
         return vec2<f32>(0.0, 0.0);
     }
     let k = law.stiffness;
-    let normal = max(k * depth + law.damping * depth_rate, 0.0);
+    let bottomed = max(depth - CUSHION_BOTTOM_M, 0.0);
+    let shell_c = select(
+        0.0,
+        shell_k * (SHELL_DAMPING / SHELL_STIFFNESS),
+        bottomed > 0.0 && law.damping > 0.0,
+    );
+    let normal = max(
+        k * depth + law.damping * depth_rate + (shell_k * bottomed * bottomed + shell_c * depth_rate),
+        0.0,
+    );
     let cap = law.mu * normal;
     let u = st.slip[slot] + vt * s.dt;
     let trial = -k * u - law.damping * vt;
@@ -250,6 +260,7 @@ fn chair_surface_contact(
     surf: Surface,
     pt: OccPoint,
     law: ContactLaw,
+    shell_k: f32,
     enabled: f32,
     slot: u32,
 ) -> Hit {
@@ -263,7 +274,15 @@ fn chair_surface_contact(
     let depth = select(-1.0, -dot2(rel, n), inside && enabled > 0.0);
     let at = chair_at(ch, pt.p);
     let vrel = pt.v - at.v;
-    let nf = contact_force(depth, -dot2(vrel, n), dot2(vrel, t), law, MAX_PENETRATION_M, slot);
+    let nf = contact_force(
+        depth,
+        -dot2(vrel, n),
+        dot2(vrel, t),
+        law,
+        select(MAX_PENETRATION_M, PADDED_MAX_PENETRATION_M, shell_k > 0.0),
+        shell_k,
+        slot,
+    );
     let force = n * nf.x + t * nf.y;
     on_occ(pt, force);
     on_chair(at.w, -force);
@@ -295,6 +314,7 @@ fn edge_contact(
         dot2(vrel, probe.tangent),
         law,
         MAX_PENETRATION_M,
+        0.0,
         slot,
     );
     let force = probe.normal * nf.x + probe.tangent * nf.y;
@@ -563,7 +583,7 @@ fn obstacle_contact(depth: f32, rate: f32, vt: f32, law: ContactLaw, slot: u32) 
 // A chair point on the floor (tyre or frame): (N, F_t).
 fn chair_floor(ch: ChairFrame, r: vec2<f32>, law: ContactLaw, slot: u32) -> vec2<f32> {
     let cp = chair_point(ch, r);
-    let nf = contact_force(-cp.p.y, -cp.v.y, cp.v.x, law, 1e3, slot);
+    let nf = contact_force(-cp.p.y, -cp.v.y, cp.v.x, law, 1e3, 0.0, slot);
     on_chair(cp.w, vec2<f32>(nf.y, nf.x));
     return nf;
 }
@@ -628,7 +648,15 @@ fn accelerations_at(trig: Trig) -> StepReport {
 
     // --- Occupant on the wheelchair. ---
     let ischial = point(fr, PELVIS, s.ischial);
-    let h1 = chair_surface_contact(chair, s.seat, ischial, s.seat_law, 1.0, C_SEAT_ISCHIAL);
+    let h1 = chair_surface_contact(
+        chair,
+        s.seat,
+        ischial,
+        s.seat_law,
+        SHELL_STIFFNESS,
+        1.0,
+        C_SEAT_ISCHIAL,
+    );
     edge_contact(
         chair,
         s.seat_edge,
@@ -648,12 +676,12 @@ fn accelerations_at(trig: Trig) -> StepReport {
     let back_slot = array<u32, 3>(C_BACK_PELVIS, C_BACK_LUMBAR, C_BACK_UPPER);
     for (var k = 0u; k < 3u; k++) {
         let pt = point(fr, back_seg[k], back_r[k]);
-        chair_surface_contact(chair, s.back, pt, s.back_law, 1.0, back_slot[k]);
+        chair_surface_contact(chair, s.back, pt, s.back_law, SHELL_STIFFNESS, 1.0, back_slot[k]);
     }
     let heel = point(fr, SHANK, s.heel);
     let ball = point(fr, SHANK, s.ball);
-    chair_surface_contact(chair, s.plate, heel, s.foot_law, s.feet_on, C_PLATE_HEEL);
-    chair_surface_contact(chair, s.plate, ball, s.foot_law, s.feet_on, C_PLATE_BALL);
+    chair_surface_contact(chair, s.plate, heel, s.foot_law, 0.0, s.feet_on, C_PLATE_HEEL);
+    chair_surface_contact(chair, s.plate, ball, s.foot_law, 0.0, s.feet_on, C_PLATE_BALL);
     // The plate's front edge against the sole.
     edge_contact(
         chair,
@@ -756,7 +784,7 @@ fn accelerations_at(trig: Trig) -> StepReport {
     for (var i = 0u; i < N_FLOOR_PARTS; i++) {
         let pt = floor_parts[i];
         let rate = -pt.v.y;
-        let nf = contact_force(floor_radii[i] - pt.p.y, rate, pt.v.x, s.floor_law, 1e3, C_FLOOR + i);
+        let nf = contact_force(floor_radii[i] - pt.p.y, rate, pt.v.x, s.floor_law, 1e3, 0.0, C_FLOOR + i);
         on_occ(pt, vec2<f32>(0.0, 1.0) * nf.x + vec2<f32>(1.0, 0.0) * nf.y);
         rep.floor_n[i] = nf.x;
         rep.floor_speed[i] = rate;

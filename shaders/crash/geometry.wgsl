@@ -43,6 +43,12 @@ const KNEE_STOP_DAMPING = 3.0;
 
 const BELT_DAMPING = 300.0;
 const MAX_PENETRATION_M = 0.08;
+// The padding's compressed-through depth and the shell under it (twins of
+// geometry.rs CUSHION_BOTTOM_M, SHELL_STIFFNESS, SHELL_DAMPING).
+const CUSHION_BOTTOM_M = 0.04;
+const SHELL_STIFFNESS = 1.0e8;
+const PADDED_MAX_PENETRATION_M = 0.12;
+const SHELL_DAMPING = 2.0e3;
 const TIP_LIFT_M = 0.05;
 const SETTLE_TAU_S = 0.04;
 

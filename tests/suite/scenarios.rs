@@ -7,7 +7,9 @@ use chairsim::models::crash::dynamics::{C_PLATE_EDGE_SOLE, C_PLATE_HEEL};
 use chairsim::models::crash::geometry::Setup;
 use chairsim::models::crash::outcome::CONTACT_PARTS;
 use chairsim::models::crash::pulse::G;
-use chairsim::models::crash::{CrashOutcome, Tables, run_setup, simulate};
+use chairsim::models::crash::{
+    CrashOutcome, TRACE_COLUMNS, Tables, run_setup, simulate, simulate_traced,
+};
 
 use crate::harness::crash::params;
 
@@ -87,6 +89,68 @@ fn rearward_facing_occupant_is_held_by_the_backrest() {
     assert!(rearward.head_excursion_m < 0.25 * forward.head_excursion_m);
     assert!(rearward.pelvis_excursion_m < 0.1 && forward.pelvis_excursion_m > 0.5);
     assert!(rearward.ejected < 0.5 && forward.ejected > 0.5);
+}
+
+/// The deepest the pelvis's back point goes behind the backrest surface over
+/// the run (the trace's `pelvis_behind_backrest_m`), m, and the outcome.
+fn deepest_behind_backrest(o: &[(&str, f64)]) -> (f64, CrashOutcome<f64>) {
+    let col = TRACE_COLUMNS
+        .iter()
+        .position(|c| *c == "pelvis_behind_backrest_m")
+        .unwrap();
+    let (out, rows) = simulate_traced(&params(o), &Tables::default(), 10);
+    let deepest = rows.iter().map(|r| r[col]).fold(f64::MIN, f64::max);
+    (deepest, out)
+}
+
+#[test]
+fn no_pulse_drives_the_pelvis_through_the_backrest() {
+    // Issue 11: above about 6 g rearward the occupant used to pass through
+    // the backrest (the pelvis 1.2 m behind it at 8 g, status ok), because
+    // a linear padding spring lets go at MAX_PENETRATION_M. The padding now
+    // densifies past CUSHION_BOTTOM_M (0.04 m) and holds to 0.12 m.
+    let rearward_docked = [("obstacle", 0.0), ("facing", 1.0), ("tiedowns", 2.0)];
+    let mut cases: Vec<(String, Vec<(&str, f64)>)> = Vec::new();
+    for (g, ms) in [(8.0, 150.0), (15.0, 100.0), (30.0, 60.0), (60.0, 40.0)] {
+        let mut o = rearward_docked.to_vec();
+        o.extend([("pulse_peak_g", g), ("pulse_duration_ms", ms)]);
+        cases.push((format!("rearward, docked, {g} g / {ms} ms"), o));
+    }
+    // The heaviest occupant the parameters allow, at the largest pulse.
+    let mut heavy = rearward_docked.to_vec();
+    heavy.extend([
+        ("pulse_peak_g", 60.0),
+        ("pulse_duration_ms", 40.0),
+        ("occupant_mass_kg", 200.0),
+    ]);
+    cases.push(("rearward, docked, 60 g / 40 ms, 200 kg".into(), heavy));
+    // studies/iso7176-road.toml's test: 20 g, 13.3 m/s, strapped, belted;
+    // the rebound drives the occupant back into the backrest.
+    cases.push((
+        "ISO 7176-19 road test".into(),
+        vec![
+            ("pulse_peak_g", 20.0),
+            ("pulse_delta_v_mps", 13.3),
+            ("tiedowns", 1.0),
+            ("tiedown_angle_deg", 45.0),
+            ("lap_belt", 1.0),
+            ("shoulder_belt", 1.0),
+            ("lap_belt_angle_deg", 45.0),
+            ("obstacle", 0.0),
+        ],
+    ));
+    for (what, o) in &cases {
+        let (deepest, out) = deepest_behind_backrest(o);
+        println!("{what}: pelvis at most {deepest:.3} m behind the backrest surface");
+        // The issue's bound is 0.15 m and a padded contact holds to
+        // PADDED_MAX_PENETRATION_M (0.12 m); the pelvis stays within the
+        // thin-surface depth MAX_PENETRATION_M (0.08 m) at every case.
+        assert!(
+            deepest < 0.08,
+            "{what}: the pelvis went {deepest:.3} m behind the backrest"
+        );
+        assert_eq!(out.status, 0.0, "{what}: status {}", out.status);
+    }
 }
 
 #[test]

@@ -25,10 +25,11 @@
 
 use super::Tables;
 use super::geometry::{
-    ContactLaw, HEAD, KNEE_FLEXION_STOP_RAD, KNEE_STOP_DAMPING, KNEE_STOP_STIFFNESS,
-    LUMBAR_EXTENSION_STOP_RAD, LUMBAR_STOP_DAMPING, LUMBAR_STOP_STIFFNESS, MAX_PENETRATION_M,
-    NECK_EXTENSION_STOP_RAD, NECK_STOP_DAMPING, NECK_STOP_STIFFNESS, ObstacleBox, PELVIS,
-    SETTLE_TAU_S, SHANK, Setup, Surface, TORSO, Tether,
+    CUSHION_BOTTOM_M, ContactLaw, HEAD, KNEE_FLEXION_STOP_RAD, KNEE_STOP_DAMPING,
+    KNEE_STOP_STIFFNESS, LUMBAR_EXTENSION_STOP_RAD, LUMBAR_STOP_DAMPING, LUMBAR_STOP_STIFFNESS,
+    MAX_PENETRATION_M, NECK_EXTENSION_STOP_RAD, NECK_STOP_DAMPING, NECK_STOP_STIFFNESS,
+    ObstacleBox, PADDED_MAX_PENETRATION_M, PELVIS, SETTLE_TAU_S, SHANK, SHELL_DAMPING,
+    SHELL_STIFFNESS, Setup, Surface, TORSO, Tether,
 };
 use crate::num::real::{Lane, LaneMask};
 use crate::num::vec2::{V2, v2};
@@ -362,13 +363,18 @@ impl<T: Lane> Forces<T> {
 /// `depth` (m, > 0 penetrating), closing rate `depth_rate` (m/s) and
 /// tangential sliding velocity `vt` (m/s). Returns (N ≥ 0, F_t along the
 /// tangent) and updates the element's elastic displacement `slip`.
+/// `shell_k` (N/m) adds the stiffness of the structure under a padding that
+/// is compressed through, past [`CUSHION_BOTTOM_M`] (0 for a contact
+/// without padding, which then adds exactly zero).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn contact_force<T: Lane>(
     depth: T,
     depth_rate: T,
     vt: T,
     law: &ContactLaw<T>,
     max_depth: T,
+    shell_k: T,
     slip: &mut T,
     dt: T,
     elastic: &mut T,
@@ -380,7 +386,19 @@ fn contact_force<T: Lane>(
         return (z, z);
     }
     let k = law.stiffness;
-    let normal = (k * depth + law.damping * depth_rate).max(z);
+    let bottomed = (depth - T::of(CUSHION_BOTTOM_M)).max(z);
+    // The shell's damping acts only while the padding is compressed through,
+    // and only where the padding damps too (a contact with no damping, as
+    // in the energy check, stays conservative); zero where shell_k is.
+    let shell_c = T::select(
+        bottomed.gt(z) & law.damping.gt(z),
+        shell_k * T::of(SHELL_DAMPING / SHELL_STIFFNESS),
+        z,
+    );
+    let normal = (k * depth
+        + law.damping * depth_rate
+        + (shell_k * bottomed * bottomed + shell_c * depth_rate))
+        .max(z);
     let cap = law.mu * normal;
     let u = *slip + vt * dt;
     let trial = -k * u - law.damping * vt;
@@ -388,7 +406,9 @@ fn contact_force<T: Lane>(
     // Sliding: re-anchor so the spring alone carries the capped force.
     let anchored = T::choose(trial.abs().gt(cap), || -ft / k, || u);
     let half = T::of(0.5);
-    let stored = *elastic + half * k * (depth * depth + anchored * anchored);
+    let stored = *elastic
+        + half * k * (depth * depth + anchored * anchored)
+        + shell_k * bottomed * bottomed * bottomed * T::of(1.0 / 3.0);
     // Lanes out of contact (none, for a scalar past the return above).
     *slip = T::select(off, z, anchored);
     *elastic = T::select(off, *elastic, stored);
@@ -413,6 +433,7 @@ fn chair_surface_contact<T: Lane>(
     surf: &Surface<T>,
     pt: &OccPoint<T>,
     law: &ContactLaw<T>,
+    shell_k: T,
     enable: T,
     slip: &mut T,
     dt: T,
@@ -430,7 +451,12 @@ fn chair_surface_contact<T: Lane>(
         -vrel.dot(n),
         vrel.dot(t),
         law,
-        T::of(MAX_PENETRATION_M),
+        T::select(
+            shell_k.gt(T::zero()),
+            T::of(PADDED_MAX_PENETRATION_M),
+            T::of(MAX_PENETRATION_M),
+        ),
+        shell_k,
         slip,
         dt,
         &mut f.elastic,
@@ -481,6 +507,7 @@ fn edge_contact<T: Lane>(
         vrel.dot(probe.tangent),
         law,
         T::of(MAX_PENETRATION_M),
+        T::zero(),
         slip,
         dt,
         &mut f.elastic,
@@ -958,7 +985,7 @@ fn accelerations_at<T: Lane>(
     let chair_floor =
         |r: V2<T>, law: &ContactLaw<T>, slip: &mut T, f: &mut Forces<T>, el: &mut T| {
             let (p, v, w) = chair.point(r);
-            let (n, ft) = contact_force(-p.z, -v.z, v.x, law, T::of(1e3), slip, dt, el);
+            let (n, ft) = contact_force(-p.z, -v.z, v.x, law, T::of(1e3), T::zero(), slip, dt, el);
             f.on_chair(w, v2(ft, n));
             (n, ft)
         };
@@ -1022,6 +1049,7 @@ fn accelerations_at<T: Lane>(
         &s.seat,
         &ischial,
         &s.seat_law,
+        T::of(SHELL_STIFFNESS),
         T::one(),
         &mut slip[C_SEAT_ISCHIAL],
         dt,
@@ -1058,6 +1086,7 @@ fn accelerations_at<T: Lane>(
                 &s.back,
                 &fr.point($seg, $r),
                 &s.back_law,
+                T::of(SHELL_STIFFNESS),
                 T::one(),
                 &mut slip[$slot],
                 dt,
@@ -1083,6 +1112,7 @@ fn accelerations_at<T: Lane>(
         &s.plate,
         &heel,
         &s.foot_law,
+        T::zero(),
         s.feet_on,
         &mut slip[C_PLATE_HEEL],
         dt,
@@ -1093,6 +1123,7 @@ fn accelerations_at<T: Lane>(
         &s.plate,
         &ball,
         &s.foot_law,
+        T::zero(),
         s.feet_on,
         &mut slip[C_PLATE_BALL],
         dt,
@@ -1416,6 +1447,7 @@ fn floor_part<T: Lane>(
         pt.v.x,
         &s.floor_law,
         T::of(1e3),
+        T::zero(),
         slip,
         s.dt,
         &mut f.elastic,

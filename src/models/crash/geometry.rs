@@ -73,6 +73,29 @@ pub const BELT_DAMPING: f64 = 300.0;
 /// A penalty contact engages only this deep; deeper means the point is on the
 /// far side of a thin surface (e.g. a foot that has left the plate).
 pub const MAX_PENETRATION_M: f64 = 0.08;
+/// Depth at which the seat cushion or the backrest padding is compressed
+/// through, m: past it the occupant bears on the seat pan or the backrest
+/// shell ([`SHELL_STIFFNESS`]). Without it a linear cushion spring carries at
+/// most `stiffness × MAX_PENETRATION_M` (1.6 kN at the default backrest
+/// stiffness) before the contact lets go, and above about 6 g rearward the
+/// occupant passed through the backrest (issue 11). Half of
+/// [`MAX_PENETRATION_M`], so the shell engages well before the contact would.
+pub const CUSHION_BOTTOM_M: f64 = 0.04;
+/// The padding's densification past [`CUSHION_BOTTOM_M`], N/m²: a force
+/// `SHELL_STIFFNESS × x²` for `x` m beyond it, progressive like a foam that
+/// densifies onto its seat pan or backrest shell. Soft for the few
+/// millimetres an everyday rebound overshoots (250 N at 1.6 mm), 40 kN at
+/// 20 mm: it holds the pelvis's share of a 200 kg occupant at 60 g within
+/// [`PADDED_MAX_PENETRATION_M`].
+pub const SHELL_STIFFNESS: f64 = 1.0e8;
+/// How deep a padded seat or backrest contact holds before it lets go, m
+/// (the thin-surface guard [`MAX_PENETRATION_M`], deeper: a padded surface
+/// is thick).
+pub const PADDED_MAX_PENETRATION_M: f64 = 0.12;
+/// Damping of the padding while it is compressed through, N·s/m, so that
+/// bottoming out dissipates as a real seat or backrest does instead of
+/// rebounding elastically.
+pub const SHELL_DAMPING: f64 = 2.0e3;
 /// Trailing-wheel lift that counts as tipped, m.
 pub const TIP_LIFT_M: f64 = 0.05;
 /// Velocity-damping time constant during settling, s.

@@ -264,6 +264,10 @@ pub const CRASH_GEOMETRY: ShaderFile = shader_file!(
             KNEE_STOP_DAMPING,
             BELT_DAMPING,
             MAX_PENETRATION_M,
+            CUSHION_BOTTOM_M,
+            SHELL_STIFFNESS,
+            SHELL_DAMPING,
+            PADDED_MAX_PENETRATION_M,
             TIP_LIFT_M,
             SETTLE_TAU_S,
         ));

@@ -86,6 +86,7 @@ pub const TRACE_COLUMNS: &[&str] = &[
     "obstacle_force_n",
     "floor_body_force_n",
     "energy_j",
+    "pelvis_behind_backrest_m",
 ];
 
 /// World positions of the tracked points.
@@ -123,6 +124,20 @@ fn points<T: Lane>(s: &Setup<T>, st: &CrashState<T>, trig: &Trig<T>) -> Points<T
         rear_wheel_z: (chair + s.rear_wheel.rot(pc, ps)).z,
         castor_z: (chair + s.castor.rot(pc, ps)).z,
     }
+}
+
+/// How far the pelvis's back contact point lies behind the backrest
+/// surface, m (> 0 inside the padding or beyond it; the trace's
+/// `pelvis_behind_backrest_m`).
+fn pelvis_behind_backrest<T: Lane>(s: &Setup<T>, st: &CrashState<T>, trig: &Trig<T>) -> T {
+    let [pelvis, ..] = trig.occ;
+    let (pc, ps) = trig.chair;
+    let hip = v2(st.occ_q[0], st.occ_q[1]);
+    let chair = v2(st.chair_q[0], st.chair_q[1]);
+    let back_o = chair + s.back.origin.rot(pc, ps);
+    let back_n = s.back.normal.rot(pc, ps);
+    let pelvis_back = hip + s.pelvis_back.rot(pelvis.0, pelvis.1);
+    -(pelvis_back - back_o).dot(back_n)
 }
 
 /// Head CG acceleration in the inertial frame, m/s² (gravity excluded).
@@ -372,6 +387,7 @@ pub fn simulate_traced<T: Real>(
             rep.obstacle_n.iter().map(|v| v.f64()).sum(),
             rep.floor_n.iter().map(|v| v.f64()).sum(),
             dynamics::mechanical_energy(s, st, tables).f64(),
+            pelvis_behind_backrest(s, st, &trig).f64(),
         ]);
     });
     (out, rows)
