@@ -1,54 +1,32 @@
-// Twin of src/sampling/rng.rs: Philox4x32-10 (Salmon et al. 2011, Random123) with
-// 32-bit arithmetic only, and the cross-backend counter layout: key = [seed
-// lo, seed hi], counter = [index lo, index hi, dim, stream]. The same
-// (seed, index, dim, stream) gives the same bits on every backend.
+// Twin of src/gpu/philox.rs (`PhiloxKernel::blocks`): Philox blocks and f32
+// uniforms at given counters, the GPU side of the cross-backend stream
+// tests (tests/suite/gpu.rs), built on rng.wgsl.
 
-const PHILOX_M0: u32 = 0xD2511F53u;
-const PHILOX_M1: u32 = 0xCD9E8D57u;
-const PHILOX_W0: u32 = 0x9E3779B9u;
-const PHILOX_W1: u32 = 0xBB67AE85u;
-const PHILOX_ROUNDS: u32 = 10u;
-
-// The full 64-bit product of two u32 as (hi, lo), with 16-bit limbs.
-fn mulhilo_u32(a: u32, b: u32) -> vec2<u32> {
-    let a0 = a & 0xFFFFu;
-    let a1 = a >> 16u;
-    let b0 = b & 0xFFFFu;
-    let b1 = b >> 16u;
-    let p00 = a0 * b0;
-    let p01 = a0 * b1;
-    let p10 = a1 * b0;
-    let p11 = a1 * b1;
-    let mid = (p00 >> 16u) + (p01 & 0xFFFFu) + (p10 & 0xFFFFu);
-    let hi = p11 + (p01 >> 16u) + (p10 >> 16u) + (mid >> 16u);
-    return vec2<u32>(hi, a * b);
+struct PhiloxJob {
+    counter: vec4<u32>,
+    key: vec2<u32>,
+    // Pads the struct to its 16-byte alignment.
+    pad: vec2<u32>,
 }
 
-// One Philox4x32 round.
-fn philox_round(c: vec4<u32>, k: vec2<u32>) -> vec4<u32> {
-    let p0 = mulhilo_u32(PHILOX_M0, c.x);
-    let p1 = mulhilo_u32(PHILOX_M1, c.z);
-    return vec4<u32>(p1.x ^ c.y ^ k.x, p1.y, p0.x ^ c.w ^ k.y, p0.y);
+struct PhiloxResult {
+    block: vec4<u32>,
+    uniform: f32,
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
 }
 
-// Philox4x32-10 of `counter` under `key`.
-fn philox4x32_10(counter: vec4<u32>, key: vec2<u32>) -> vec4<u32> {
-    var c = counter;
-    var k = key;
-    c = philox_round(c, k);
-    for (var r = 1u; r < PHILOX_ROUNDS; r++) {
-        k = k + vec2<u32>(PHILOX_W0, PHILOX_W1);
-        c = philox_round(c, k);
+@group(0) @binding(0) var<storage, read> jobs: array<PhiloxJob>;
+@group(0) @binding(1) var<storage, read_write> results: array<PhiloxResult>;
+
+@compute @workgroup_size(64)
+fn philox_blocks(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if i >= arrayLength(&jobs) {
+        return;
     }
-    return c;
-}
-
-// One random word to a uniform f32 in (0, 1): (k + ½)·2^-23, k = a >> 9.
-fn u32_to_unit_f32(a: u32) -> f32 {
-    return (f32(a >> 9u) + 0.5) * (1.0 / 8388608.0);
-}
-
-// Philox::uniform_f32: the f32 uniform at counter [index lo, index hi, dim, stream].
-fn uniform_f32(key: vec2<u32>, stream: u32, index_lo: u32, index_hi: u32, dim: u32) -> f32 {
-    return u32_to_unit_f32(philox4x32_10(vec4<u32>(index_lo, index_hi, dim, stream), key).x);
+    let j = jobs[i];
+    let block = philox4x32_10(j.counter, j.key);
+    results[i] = PhiloxResult(block, u32_to_unit_f32(block.x), 0u, 0u, 0u);
 }

@@ -15,11 +15,11 @@
 //! The kernels live in `shaders/` ([`shaders`]): `common/` holds what every
 //! kernel shares — `kernel.wgsl`, the device side of the driver's protocol
 //! (bindings, `Dispatch`, `Run`, slices, faults, the canary, the `simulate`
-//! entry point), written once; `vec2.wgsl`; `philox.wgsl`; `dist.wgsl` — and
+//! entry point), written once; `vec2.wgsl`; `rng.wgsl` (Philox4x32-10); `dist.wgsl` — and
 //! `crash/` and `ride/` one file per Rust module they mirror, named like it
 //! (`crash/dynamics.wgsl` ↔ `src/models/crash/dynamics.rs`, `ride/setup.wgsl` ↔
 //! `src/models/ride/setup.rs`, `crash/injury.wgsl` ↔ `src/models/crash/injury.rs`,
-//! `common/philox.wgsl` ↔ `src/sampling/rng.rs`, …; [`shaders::ShaderFile::twin`]).
+//! `common/rng.wgsl` ↔ `src/sampling/rng.rs`, …; [`shaders::ShaderFile::twin`]).
 //! Each WGSL function has a same-named Rust twin (`setup` ↔ `Setup::new`,
 //! `contact_force`, `edge_contact`, `face_probe`, `box_depth`, `box_clear`,
 //! `obstacle_contact`, `tether_force`, `joint_torque`, `cholesky_factor`,
@@ -40,7 +40,7 @@
 //! `CRASH_OUTPUTS` / `RIDE_OUTPUTS` registries too). Every `const` of
 //! every WGSL file has its Rust value in [`shaders::ShaderFile::constants`],
 //! and `tests/suite/gpu.rs` finds each and compares: a WGSL constant without a
-//! Rust counterpart fails. `shaders/common/philox.wgsl` is Philox4x32-10
+//! Rust counterpart fails. `shaders/common/rng.wgsl` is Philox4x32-10
 //! with the cross-backend counter layout of [`crate::sampling::rng`], tested on the
 //! device against Random123's known answers; parameters are still sampled
 //! on the CPU.

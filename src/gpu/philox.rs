@@ -1,5 +1,5 @@
-//! Philox4x32-10 on the device ([`PhiloxKernel`], `shaders/common/philox.wgsl`
-//! and `philox_blocks.wgsl`), for the cross-backend stream tests: the
+//! Philox4x32-10 on the device ([`PhiloxKernel`], `shaders/common/rng.wgsl`
+//! and `philox.wgsl`), for the cross-backend stream tests: the
 //! blocks and f32 uniforms of given counters and keys.
 
 use std::mem::size_of;
@@ -29,7 +29,7 @@ pub struct PhiloxResult {
     pub pad2: u32,
 }
 
-/// Philox4x32-10 on the device (`shaders/philox.wgsl`), for the
+/// Philox4x32-10 on the device (`shaders/common/rng.wgsl`, `shaders/common/philox.wgsl`), for the
 /// cross-backend stream tests.
 #[derive(Debug)]
 pub struct PhiloxKernel {

@@ -107,14 +107,13 @@ pub const DIST: ShaderFile = shader_file!("common/dist.wgsl", "src/sampling/dist
 });
 
 /// Philox4x32-10 (twin of rng.rs).
-pub const PHILOX: ShaderFile = shader_file!("common/philox.wgsl", "src/sampling/rng.rs", || {
+pub const PHILOX: ShaderFile = shader_file!("common/rng.wgsl", "src/sampling/rng.rs", || {
     use crate::sampling::rng::*;
     ints!(PHILOX_M0, PHILOX_M1, PHILOX_W0, PHILOX_W1, PHILOX_ROUNDS)
 });
 
 /// The Philox test kernel (twin of gpu/philox.rs).
-pub const PHILOX_BLOCKS: ShaderFile =
-    shader_file!("common/philox_blocks.wgsl", "src/gpu/philox.rs", none);
+pub const PHILOX_BLOCKS: ShaderFile = shader_file!("common/philox.wgsl", "src/gpu/philox.rs", none);
 
 /// Philox4x32-10 and its test kernel (`philox_blocks`;
 /// [`super::PhiloxKernel`]).

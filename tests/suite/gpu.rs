@@ -301,7 +301,8 @@ fn the_constants_check_finds_what_differs() {
     );
 }
 
-/// Every WGSL file is in a kernel, and names its Rust twin, which exists.
+/// Every WGSL file is in a kernel, and names its Rust twin, which exists
+/// and has the file's name (`crash/dynamics.wgsl` ↔ `…/dynamics.rs`).
 #[test]
 fn every_wgsl_file_is_in_a_kernel_and_has_a_rust_twin() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -324,6 +325,14 @@ fn every_wgsl_file_is_in_a_kernel_and_has_a_rust_twin() {
             assert!(
                 root.join(f.twin).is_file(),
                 "shaders/{}: no twin {}",
+                f.name,
+                f.twin
+            );
+            let stem = |p: &str| Path::new(p).file_stem().unwrap().to_owned();
+            assert_eq!(
+                stem(f.name),
+                stem(f.twin),
+                "shaders/{} is not named like its twin {}",
                 f.name,
                 f.twin
             );
