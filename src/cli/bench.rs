@@ -1,0 +1,432 @@
+//! `chairsim bench`: the headless benchmark (scenarios per second and
+//! scenario-steps per second on each engine, against a baseline measured in
+//! the same run, and the counted flops against the machine's peak).
+
+use super::*;
+
+/// Bench scenarios whose operations are counted (`chairsim::bench::flops`).
+const FLOP_SCENARIOS: u64 = 64;
+
+/// The built-in reference study.
+const REFERENCE_STUDY: &str = include_str!("../../studies/rail-reference.toml");
+
+fn median(xs: &[f64]) -> f64 {
+    let mut v = xs.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn cpu_model() -> Option<String> {
+    let text = std::fs::read_to_string("/proc/cpuinfo").ok()?;
+    text.lines()
+        .find(|l| l.starts_with("model name"))
+        .and_then(|l| l.split_once(':'))
+        .map(|(_, v)| v.trim().to_string())
+}
+
+struct Config {
+    label: &'static str,
+    backend: &'static str,
+    adapter: String,
+    threads: usize,
+    wall_s: Vec<f64>,
+    scenarios_per_s: Vec<f64>,
+    steps_per_s: Vec<f64>,
+    /// The GPU side, on the GPU engine only.
+    gpu: Option<GpuTimes>,
+}
+
+/// What `bench` measures of the GPU engine beyond throughput.
+struct GpuTimes {
+    info: chairsim::gpu::GpuInfo,
+    /// Wall time of compiling the kernel on the fresh device, s.
+    shader_compile_s: f64,
+    timestamp_period_ns: Option<f64>,
+    /// Device time of the compute passes, per timed run (`wall_s` order);
+    /// empty when unavailable.
+    pass_s: Vec<f64>,
+    /// Why `pass_s` is empty.
+    pass_note: Option<String>,
+}
+
+impl GpuTimes {
+    /// Median share of each run's wall time spent in the compute passes.
+    fn pass_share(&self, wall_s: &[f64]) -> Option<f64> {
+        let shares: Vec<f64> = self
+            .pass_s
+            .iter()
+            .zip(wall_s)
+            .map(|(g, w)| g / w.max(1e-12))
+            .collect();
+        (!shares.is_empty()).then(|| median(&shares))
+    }
+}
+
+fn spread(xs: &[f64]) -> Value {
+    json!({
+        "median": median(xs),
+        "min": xs.iter().copied().fold(f64::INFINITY, f64::min),
+        "max": xs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    })
+}
+
+/// The GPU engine for `bench`, with its compute passes timed: required
+/// under `--backend gpu`; under `auto`, where it starts (any adapter:
+/// this measures it), else the reason it was left out.
+fn bench_gpu_engine(
+    backend: Backend,
+    precision: Precision,
+) -> Result<(Option<run::Engine>, Option<String>)> {
+    let started = match backend {
+        Backend::Cpu => return Ok((None, None)),
+        Backend::Gpu => run::Engine::select(run::Backend::Gpu, precision)?,
+        Backend::Auto => match run::Engine::select(run::Backend::Gpu, precision) {
+            Ok(e) => e,
+            Err(e) => {
+                return Ok((
+                    None,
+                    Some(format!("gpu not timed: {:#}", anyhow::Error::from(e))),
+                ));
+            }
+        },
+    };
+    Ok((Some(started.with_pass_timing()), None))
+}
+
+pub(super) fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
+    let study = Study::from_toml_str(
+        REFERENCE_STUDY,
+        "studies/rail-reference.toml (built in)",
+        Path::new("."),
+        "rail-reference",
+    )?;
+    let precision: Precision = args.precision.into();
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cpu = cpu_model().unwrap_or_else(|| "unknown CPU".to_string());
+    let n = args.scenarios;
+    let mut configs = Vec::new();
+    let mut warnings = Vec::new();
+    let mut steps_per_run = 0;
+    let cpu_engine = run::Engine::cpu();
+    let (gpu_engine, gpu_skipped) = bench_gpu_engine(args.backend, precision)?;
+    let mut runs = vec![
+        ("single thread", Some(1), &cpu_engine),
+        ("all threads", None, &cpu_engine),
+    ];
+    if let Some(g) = &gpu_engine {
+        runs.push(("gpu", None, g));
+    }
+    // The baseline the batch step is measured against, in the same run:
+    // the CPU engine without lanes, one scenario at a time.
+    let one_at_a_time = run::Engine::cpu_one_at_a_time();
+    runs.push(("one at a time", Some(1), &one_at_a_time));
+    for (label, threads, eng) in runs {
+        // Warm-up: page in code and data, spin up the pool.
+        run::run_in_memory_on(&study, n.min(64), precision, threads, eng)?;
+        let mut c = Config {
+            label,
+            backend: eng.backend(),
+            adapter: eng.adapter().unwrap_or_else(|| cpu.clone()),
+            threads: 0,
+            wall_s: Vec::new(),
+            scenarios_per_s: Vec::new(),
+            steps_per_s: Vec::new(),
+            gpu: eng.kernel().map(|k| GpuTimes {
+                info: k.gpu().info.clone(),
+                shader_compile_s: k.compile_s(),
+                timestamp_period_ns: k.gpu().timestamp_period_ns(),
+                pass_s: Vec::new(),
+                pass_note: None,
+            }),
+        };
+        for _ in 0..args.repeat {
+            let r = run::run_in_memory_on(&study, n, precision, threads, eng)?;
+            let wall = r.wall_s.max(1e-12);
+            c.threads = r.threads;
+            steps_per_run = r.scenario_steps;
+            c.wall_s.push(r.wall_s);
+            c.scenarios_per_s.push(r.samples as f64 / wall);
+            c.steps_per_s.push(r.scenario_steps as f64 / wall);
+            if let Some(g) = &mut c.gpu {
+                match (r.gpu_pass_s, r.gpu_pass_note) {
+                    (Some(s), _) => g.pass_s.push(s),
+                    (None, note) => g.pass_note = note,
+                }
+            }
+        }
+        if let Some(g) = &mut c.gpu {
+            // All runs or none: a figure that covers only some would mislead.
+            if g.pass_note.is_some() {
+                g.pass_s.clear();
+            }
+            if g.info.software {
+                warnings.push(format!(
+                    "{label}: adapter `{}` is a CPU (software) device: its times are the shader running on the CPU cores, not on a GPU",
+                    g.info.name
+                ));
+            }
+        }
+        let med = median(&c.wall_s);
+        if c.wall_s.len() >= 3 && c.wall_s[0] > 1.25 * med {
+            warnings.push(format!(
+                "{label}: the first timed run was {:.0} % slower than the median (caches or CPU frequency still settling); consider more --repeat",
+                100.0 * (c.wall_s[0] / med - 1.0)
+            ));
+        }
+        let (lo, hi) = c
+            .wall_s
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(lo, hi), &w| {
+                (lo.min(w), hi.max(w))
+            });
+        if c.wall_s.len() >= 2 && hi > 1.5 * lo {
+            warnings.push(format!(
+                "{label}: run times vary by {:.0} % (the machine may be busy); results are unreliable",
+                100.0 * (hi / lo - 1.0)
+            ));
+        }
+        if med < 0.05 {
+            warnings.push(format!(
+                "{label}: a run takes only {:.1} ms; use more --scenarios for a stable figure",
+                med * 1e3
+            ));
+        }
+        configs.push(c);
+    }
+    let speedup = median(&configs[1].scenarios_per_s) / median(&configs[0].scenarios_per_s);
+    let baseline = configs.last().expect("the baseline run");
+    let lanes_speedup = median(&configs[0].scenarios_per_s) / median(&baseline.scenarios_per_s);
+    // Counted operations per step over the first bench scenarios (the same
+    // point set), and the f32 peak they are compared with.
+    let flops = chairsim::bench::flops::study_step_flops(&study, n, FLOP_SCENARIOS)?;
+    let flops_per_step = flops.step.flops(1.0);
+    let peak = match args.peak_gflops {
+        Some(g) => Some(chairsim::bench::flops::Peak::given(g, cores)),
+        None => chairsim::bench::flops::Peak::of_machine(cores),
+    };
+    // GFLOP/s per timed run, and the fraction of the CPU's peak (not for the
+    // GPU engine: the peak is the CPU's).
+    let gflops = |c: &Config| -> Vec<f64> {
+        c.steps_per_s
+            .iter()
+            .map(|s| s * flops_per_step / 1e9)
+            .collect()
+    };
+    let of_peak = |c: &Config| -> Option<f64> {
+        let p = peak.as_ref().filter(|_| c.backend == "cpu")?;
+        Some(median(&gflops(c)) / p.gflops)
+    };
+    let mut out = std::io::stdout().lock();
+    if args.json {
+        let runs: Vec<Value> = configs
+            .iter()
+            .map(|c| {
+                let g = c.gpu.as_ref();
+                json!({
+                    "backend": c.backend,
+                    "adapter": c.adapter,
+                    "precision": precision.name(),
+                    "config": c.label,
+                    "threads": c.threads,
+                    "wall_s": c.wall_s,
+                    "scenarios_per_s": spread(&c.scenarios_per_s),
+                    "scenario_steps_per_s": spread(&c.steps_per_s),
+                    // Counted model flops per step × steps/s (see "flops").
+                    "gflops": spread(&gflops(c)),
+                    "fraction_of_f32_peak": of_peak(c),
+                    // GPU only (null on the CPU engine).
+                    "adapter_type": g.map(|g| &g.info.device_type),
+                    "software_adapter": g.map(|g| g.info.software),
+                    "driver": g.map(|g| &g.info.driver),
+                    "shader_compile_s": g.map(|g| g.shader_compile_s),
+                    "timestamp_query": g.map(|g| g.timestamp_period_ns.is_some()),
+                    "timestamp_period_ns": g.and_then(|g| g.timestamp_period_ns),
+                    "gpu_pass_s": g.and_then(|g| (!g.pass_s.is_empty()).then_some(&g.pass_s)),
+                    "gpu_pass_share": g.and_then(|g| g.pass_share(&c.wall_s)),
+                    "gpu_pass_note": g.and_then(|g| g.pass_note.as_ref()),
+                })
+            })
+            .collect();
+        let v = json!({
+            "chairsim_version": env!("CARGO_PKG_VERSION"),
+            "study": study.name,
+            "scenarios": n,
+            "repeat": args.repeat,
+            "scenario_steps_per_run": steps_per_run,
+            "machine": { "cores": cores, "cpu": cpu },
+            "runs": runs,
+            "speedup_all_vs_single": speedup,
+            "speedup_lanes_vs_one_at_a_time": lanes_speedup,
+            "flops": {
+                "note": "counted scalar operations of the model's source (chairsim::bench::flops::Counted), not hardware counters",
+                "scenarios_counted": flops.scenarios,
+                "per_step": flops.step,
+                "integrator_per_step": flops.integrator,
+                "setup_per_scenario": flops.setup,
+                "basic_per_step": flops.step.basic(),
+                "special_per_step": flops.step.special(),
+                "special_cost": 1.0,
+                "flops_per_step": flops_per_step,
+            },
+            "peak": peak,
+            "gpu_skipped": gpu_skipped,
+            "warnings": warnings,
+        });
+        serde_json::to_writer_pretty(&mut out, &v)?;
+        writeln!(out)?;
+    } else {
+        writeln!(
+            out,
+            "chairsim {} bench: {} ({} scenarios, {} steps per run), cpu {}, {} timed runs each",
+            env!("CARGO_PKG_VERSION"),
+            study.name,
+            n,
+            steps_per_run,
+            precision.name(),
+            args.repeat
+        )?;
+        writeln!(out, "machine: {cpu}, {cores} cores")?;
+        writeln!(
+            out,
+            "{:<14} {:>7}  {:>28}  {:>32}  {:>8}  {:>18}  {:>16}",
+            "config",
+            "threads",
+            "scenarios/s median [min–max]",
+            "scenario-steps/s median [min–max]",
+            "wall_s",
+            "gpu_pass_s (share)",
+            "shader_compile_s"
+        )?;
+        for c in &configs {
+            let s = &c.scenarios_per_s;
+            let t = &c.steps_per_s;
+            let mm = |v: &[f64]| {
+                (
+                    v.iter().copied().fold(f64::INFINITY, f64::min),
+                    v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                )
+            };
+            let (slo, shi) = mm(s);
+            let (tlo, thi) = mm(t);
+            // Medians; "-": not applicable (CPU), "n/a": not measurable.
+            let (pass, compile) = match &c.gpu {
+                None => ("-".to_string(), "-".to_string()),
+                Some(g) => (
+                    match g.pass_share(&c.wall_s) {
+                        Some(share) => {
+                            format!("{:.4} ({:.0} %)", median(&g.pass_s), 100.0 * share)
+                        }
+                        None => "n/a".to_string(),
+                    },
+                    format!("{:.3}", g.shader_compile_s),
+                ),
+            };
+            writeln!(
+                out,
+                "{:<14} {:>7}  {:>28}  {:>32}  {:>8.4}  {:>18}  {:>16}",
+                c.label,
+                c.threads,
+                format!("{:.0} [{:.0}–{:.0}]", median(s), slo, shi),
+                format!("{:.3e} [{:.3e}–{:.3e}]", median(t), tlo, thi),
+                median(&c.wall_s),
+                pass,
+                compile,
+            )?;
+        }
+        writeln!(out, "all threads / single thread: {speedup:.2}×")?;
+        writeln!(
+            out,
+            "single thread / one at a time (batch step, {} lanes, against one scenario at a time, 1 thread each): {lanes_speedup:.2}×",
+            chairsim::models::crash::BATCH_LANES
+        )?;
+        let f = &flops.step;
+        writeln!(
+            out,
+            "flops: counted scalar operations of the model's source, not hardware counters; mean over the first {} scenarios",
+            flops.scenarios
+        )?;
+        writeln!(
+            out,
+            "  per step: {:.0} basic (add/sub {:.0}, mul {:.0}, fma {:.0} ×2, div {:.0}) + {:.0} sqrt + {:.0} transcendental at 1 op each (a lower bound) = {:.0}; {:.0} compare/min/max/abs, not flops",
+            f.basic(),
+            f.add,
+            f.mul,
+            f.fma,
+            f.div,
+            f.sqrt,
+            f.transcendental,
+            flops_per_step,
+            f.compare
+        )?;
+        writeln!(
+            out,
+            "  set-up per scenario (not in the rates): {:.0} flops",
+            flops.setup.flops(1.0)
+        )?;
+        match &peak {
+            Some(p) => writeln!(out, "f32 peak: {}", p.describe())?,
+            None => writeln!(
+                out,
+                "f32 peak: unknown (no clock in /proc/cpuinfo); give --peak-gflops"
+            )?,
+        }
+        for c in &configs {
+            writeln!(
+                out,
+                "{:<14} {:>8.2} GFLOP/s  {}",
+                c.label,
+                median(&gflops(c)),
+                match (of_peak(c), &c.gpu) {
+                    (Some(x), _) => format!("{:.2} % of f32 peak", 100.0 * x),
+                    (None, Some(_)) => "(the peak is the CPU's)".to_string(),
+                    (None, None) => "of an unknown peak".to_string(),
+                }
+            )?;
+        }
+        if let Some(g) = configs.get(2) {
+            writeln!(
+                out,
+                "gpu ({}) / all threads: {:.2}×",
+                g.adapter,
+                median(&g.scenarios_per_s) / median(&configs[1].scenarios_per_s)
+            )?;
+        }
+        for c in &configs {
+            let Some(g) = &c.gpu else { continue };
+            let i = &g.info;
+            writeln!(
+                out,
+                "{}: adapter {} ({}, {}, {}); timestamp queries: {}",
+                c.label,
+                i.name,
+                i.backend,
+                i.device_type,
+                if i.driver.is_empty() {
+                    "no driver info"
+                } else {
+                    &i.driver
+                },
+                match g.timestamp_period_ns {
+                    Some(p) => format!("supported, {p} ns per tick"),
+                    None => "not supported".to_string(),
+                }
+            )?;
+            if let Some(note) = &g.pass_note {
+                writeln!(out, "{}: gpu_pass_s n/a: {note}", c.label)?;
+            }
+        }
+        if let Some(skipped) = &gpu_skipped {
+            writeln!(out, "{skipped}")?;
+        }
+        for w in &warnings {
+            writeln!(out, "warning: {w}")?;
+        }
+    }
+    out.flush()?;
+    Ok(ExitCode::SUCCESS)
+}
