@@ -247,7 +247,8 @@ pub(crate) fn assert_defaults_in_range(specs: &[ParamSpec], default: impl Fn(&st
 /// A model's parameter registry and its per-scenario struct, from one table:
 /// `$params` (`&[ParamSpec]`, struct order) and the `#[repr(C)]` struct
 /// `$name<T>` (one `T` per parameter, so no padding: the WGSL kernel mirrors
-/// it field for field), with `defaults`, `get`, `set`, `cast` and `to_f64`.
+/// it field for field), with `defaults`, `get`, `set`, `cast`, `to_f64`,
+/// `code` and the `bytemuck::Pod` impls.
 /// Each row: `field: kind, "unit", default, [min, max], [typical_min,
 /// typical_max], "doc";`.
 macro_rules! param_registry {
@@ -311,7 +312,20 @@ macro_rules! param_registry {
             pub fn to_f64(&self) -> $name<f64> {
                 $name { $( $field: self.$field.f64(), )* }
             }
+
+            /// Choice or boolean field as an index.
+            #[inline(always)]
+            pub fn code(v: T) -> u32 {
+                v.f64().round() as u32
+            }
         }
+
+        // SAFETY: `#[repr(C)]` and every field is `T`, so there is no
+        // padding; for `T = f32 | f64` every bit pattern is valid.
+        unsafe impl bytemuck::Zeroable for $name<f32> {}
+        unsafe impl bytemuck::Pod for $name<f32> {}
+        unsafe impl bytemuck::Zeroable for $name<f64> {}
+        unsafe impl bytemuck::Pod for $name<f64> {}
     };
 }
 pub(crate) use param_registry;
@@ -319,7 +333,8 @@ pub(crate) use param_registry;
 /// A model's output registry and its per-scenario outcome struct, from one
 /// table: `$outputs` (`&[OutputSpec]`, struct order) and the `#[repr(C)]`
 /// struct `$name<T>` (every field `T`: booleans 0/1, labels as codes; no
-/// padding, mirrored field for field in WGSL), with `values`. Each row:
+/// padding, mirrored field for field in WGSL), with `values` and the
+/// `bytemuck::Pod` impls. Each row:
 /// `field: kind, "unit", "doc";`, or `... "doc" => headline;` for an output
 /// the summaries show or ranking ranks by default ([`Headline`]).
 macro_rules! output_registry {
@@ -352,6 +367,13 @@ macro_rules! output_registry {
                 [ $( self.$field.f64(), )* ]
             }
         }
+
+        // SAFETY: `#[repr(C)]` and every field is `T`, so there is no
+        // padding; for `T = f32 | f64` every bit pattern is valid.
+        unsafe impl bytemuck::Zeroable for $name<f32> {}
+        unsafe impl bytemuck::Pod for $name<f32> {}
+        unsafe impl bytemuck::Zeroable for $name<f64> {}
+        unsafe impl bytemuck::Pod for $name<f64> {}
     };
 }
 pub(crate) use output_registry;

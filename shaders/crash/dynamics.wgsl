@@ -214,6 +214,9 @@ fn on_chair(w: vec2<f32>, f: vec2<f32>) {
 
 // Penalty normal force and stick–slip friction; returns (N, F_t) and
 // updates the element `st.slip[slot]`.
+// `shell_k` > 0 (the seat and backrest) adds the padding's densification;
+// 0 adds exactly zero. (The Rust twin's `PADDED` leaves the term out of the
+// CPU step; here a branch instead changed the compiled rounding on lavapipe.)
 fn contact_force(
     depth: f32,
     depth_rate: f32,

@@ -363,18 +363,17 @@ impl<T: Lane> Forces<T> {
 /// `depth` (m, > 0 penetrating), closing rate `depth_rate` (m/s) and
 /// tangential sliding velocity `vt` (m/s). Returns (N ≥ 0, F_t along the
 /// tangent) and updates the element's elastic displacement `slip`.
-/// `shell_k` (N/m) adds the stiffness of the structure under a padding that
-/// is compressed through, past [`CUSHION_BOTTOM_M`] (0 for a contact
-/// without padding, which then adds exactly zero).
+/// `PADDED` (the seat and backrest) adds the padding's densification past
+/// [`CUSHION_BOTTOM_M`] ([`SHELL_STIFFNESS`], [`SHELL_DAMPING`]); every other
+/// contact is the plain law, with no work for the padding in its step.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn contact_force<T: Lane>(
+fn contact_force<T: Lane, const PADDED: bool>(
     depth: T,
     depth_rate: T,
     vt: T,
     law: &ContactLaw<T>,
     max_depth: T,
-    shell_k: T,
     slip: &mut T,
     dt: T,
     elastic: &mut T,
@@ -386,19 +385,24 @@ fn contact_force<T: Lane>(
         return (z, z);
     }
     let k = law.stiffness;
-    let bottomed = (depth - T::of(CUSHION_BOTTOM_M)).max(z);
-    // The shell's damping acts only while the padding is compressed through,
-    // and only where the padding damps too (a contact with no damping, as
-    // in the energy check, stays conservative); zero where shell_k is.
-    let shell_c = T::select(
-        bottomed.gt(z) & law.damping.gt(z),
-        shell_k * T::of(SHELL_DAMPING / SHELL_STIFFNESS),
-        z,
-    );
-    let normal = (k * depth
-        + law.damping * depth_rate
-        + (shell_k * bottomed * bottomed + shell_c * depth_rate))
-        .max(z);
+    let mut normal = k * depth + law.damping * depth_rate;
+    let mut densified = z;
+    if PADDED {
+        let bottomed = (depth - T::of(CUSHION_BOTTOM_M)).max(z);
+        // The densification's damping acts only while the padding is
+        // compressed through, and only where the padding damps too (a
+        // contact with no damping, as in the energy check, stays
+        // conservative).
+        let shell_k = T::of(SHELL_STIFFNESS);
+        let shell_c = T::select(
+            bottomed.gt(z) & law.damping.gt(z),
+            shell_k * T::of(SHELL_DAMPING / SHELL_STIFFNESS),
+            z,
+        );
+        normal = normal + (shell_k * bottomed * bottomed + shell_c * depth_rate);
+        densified = shell_k * bottomed * bottomed * bottomed * T::of(1.0 / 3.0);
+    }
+    let normal = normal.max(z);
     let cap = law.mu * normal;
     let u = *slip + vt * dt;
     let trial = -k * u - law.damping * vt;
@@ -406,9 +410,10 @@ fn contact_force<T: Lane>(
     // Sliding: re-anchor so the spring alone carries the capped force.
     let anchored = T::choose(trial.abs().gt(cap), || -ft / k, || u);
     let half = T::of(0.5);
-    let stored = *elastic
-        + half * k * (depth * depth + anchored * anchored)
-        + shell_k * bottomed * bottomed * bottomed * T::of(1.0 / 3.0);
+    let mut stored = *elastic + half * k * (depth * depth + anchored * anchored);
+    if PADDED {
+        stored = stored + densified;
+    }
     // Lanes out of contact (none, for a scalar past the return above).
     *slip = T::select(off, z, anchored);
     *elastic = T::select(off, *elastic, stored);
@@ -428,12 +433,11 @@ struct Hit<T> {
 /// Contact of an occupant point with a chair surface.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn chair_surface_contact<T: Lane>(
+fn chair_surface_contact<T: Lane, const PADDED: bool>(
     chair: &ChairFrame<T>,
     surf: &Surface<T>,
     pt: &OccPoint<T>,
     law: &ContactLaw<T>,
-    shell_k: T,
     enable: T,
     slip: &mut T,
     dt: T,
@@ -446,17 +450,17 @@ fn chair_surface_contact<T: Lane>(
     let depth = T::choose(inside & enable.gt(T::zero()), || -rel.dot(n), || -T::one());
     let (vc, wc) = chair.at(pt.p);
     let vrel = pt.v - vc;
-    let (nf, ft) = contact_force(
+    let max_depth = if PADDED {
+        PADDED_MAX_PENETRATION_M
+    } else {
+        MAX_PENETRATION_M
+    };
+    let (nf, ft) = contact_force::<T, PADDED>(
         depth,
         -vrel.dot(n),
         vrel.dot(t),
         law,
-        T::select(
-            shell_k.gt(T::zero()),
-            T::of(PADDED_MAX_PENETRATION_M),
-            T::of(MAX_PENETRATION_M),
-        ),
-        shell_k,
+        T::of(max_depth),
         slip,
         dt,
         &mut f.elastic,
@@ -501,13 +505,12 @@ fn edge_contact<T: Lane>(
     };
     let probe = face_probe(fr, seg, &face, edge_p, enable);
     let vrel = edge_v - probe.point.v;
-    let (nf, ft) = contact_force(
+    let (nf, ft) = contact_force::<T, false>(
         probe.depth,
         -vrel.dot(probe.normal),
         vrel.dot(probe.tangent),
         law,
         T::of(MAX_PENETRATION_M),
-        T::zero(),
         slip,
         dt,
         &mut f.elastic,
@@ -985,7 +988,7 @@ fn accelerations_at<T: Lane>(
     let chair_floor =
         |r: V2<T>, law: &ContactLaw<T>, slip: &mut T, f: &mut Forces<T>, el: &mut T| {
             let (p, v, w) = chair.point(r);
-            let (n, ft) = contact_force(-p.z, -v.z, v.x, law, T::of(1e3), T::zero(), slip, dt, el);
+            let (n, ft) = contact_force::<T, false>(-p.z, -v.z, v.x, law, T::of(1e3), slip, dt, el);
             f.on_chair(w, v2(ft, n));
             (n, ft)
         };
@@ -1044,12 +1047,11 @@ fn accelerations_at<T: Lane>(
 
     // --- Occupant on the wheelchair. ---
     let ischial = fr.point(PELVIS, s.ischial);
-    let h1 = chair_surface_contact(
+    let h1 = chair_surface_contact::<T, true>(
         &chair,
         &s.seat,
         &ischial,
         &s.seat_law,
-        T::of(SHELL_STIFFNESS),
         T::one(),
         &mut slip[C_SEAT_ISCHIAL],
         dt,
@@ -1081,12 +1083,11 @@ fn accelerations_at<T: Lane>(
     // them made the indices runtime values, which kept them in memory).
     macro_rules! back {
         ($seg:expr, $r:expr, $slot:expr) => {
-            chair_surface_contact(
+            chair_surface_contact::<T, true>(
                 &chair,
                 &s.back,
                 &fr.point($seg, $r),
                 &s.back_law,
-                T::of(SHELL_STIFFNESS),
                 T::one(),
                 &mut slip[$slot],
                 dt,
@@ -1107,23 +1108,21 @@ fn accelerations_at<T: Lane>(
     }
     let heel = fr.point(SHANK, s.heel);
     let ball = fr.point(SHANK, s.ball);
-    let hh = chair_surface_contact(
+    let hh = chair_surface_contact::<T, false>(
         &chair,
         &s.plate,
         &heel,
         &s.foot_law,
-        T::zero(),
         s.feet_on,
         &mut slip[C_PLATE_HEEL],
         dt,
         &mut f,
     );
-    let hb = chair_surface_contact(
+    let hb = chair_surface_contact::<T, false>(
         &chair,
         &s.plate,
         &ball,
         &s.foot_law,
-        T::zero(),
         s.feet_on,
         &mut slip[C_PLATE_BALL],
         dt,
@@ -1441,13 +1440,12 @@ fn floor_part<T: Lane>(
     f: &mut Forces<T>,
 ) -> (T, T) {
     let rate = -pt.v.z;
-    let (nf, ft) = contact_force(
+    let (nf, ft) = contact_force::<T, false>(
         r - pt.p.z,
         rate,
         pt.v.x,
         &s.floor_law,
         T::of(1e3),
-        T::zero(),
         slip,
         s.dt,
         &mut f.elastic,

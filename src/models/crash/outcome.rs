@@ -84,9 +84,3 @@ pub fn crash_output(name: &str) -> Option<(usize, &'static OutputSpec)> {
         .enumerate()
         .find(|(_, s)| s.name == name)
 }
-
-// SAFETY: `#[repr(C)]`, every field `T`: no padding, any bit pattern valid.
-unsafe impl bytemuck::Zeroable for CrashOutcome<f32> {}
-unsafe impl bytemuck::Pod for CrashOutcome<f32> {}
-unsafe impl bytemuck::Zeroable for CrashOutcome<f64> {}
-unsafe impl bytemuck::Pod for CrashOutcome<f64> {}

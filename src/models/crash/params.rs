@@ -11,7 +11,6 @@
 //! Parameters that name a file (`pulse_file`, `obstacle_law_file`) are not
 //! per-scenario numbers: they are loaded once per study into [`crate::models::crash::Tables`].
 
-use crate::num::real::Real;
 use crate::registry::{Kind, ParamSpec, param_registry};
 
 const OCCUPANT_MODELS: &[&str] = &["articulated", "rigid"];
@@ -213,21 +212,6 @@ pub fn crash_param_specs() -> impl Iterator<Item = &'static ParamSpec> {
 pub fn crash_spec(name: &str) -> Option<&'static ParamSpec> {
     crash_param_specs().find(|s| s.name == name)
 }
-
-impl<T: Real> CrashParams<T> {
-    /// Choice or boolean field as an index.
-    #[inline(always)]
-    pub fn code(v: T) -> u32 {
-        v.f64().round() as u32
-    }
-}
-
-// SAFETY: `CrashParams<T>` is `#[repr(C)]` and every field is `T`, so it has no
-// padding; for `T = f32 | f64` every bit pattern is valid and zero is valid.
-unsafe impl bytemuck::Zeroable for CrashParams<f32> {}
-unsafe impl bytemuck::Pod for CrashParams<f32> {}
-unsafe impl bytemuck::Zeroable for CrashParams<f64> {}
-unsafe impl bytemuck::Pod for CrashParams<f64> {}
 
 #[cfg(test)]
 mod tests {

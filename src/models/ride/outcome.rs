@@ -107,12 +107,6 @@ pub fn ride_output(name: &str) -> Option<(usize, &'static OutputSpec)> {
         .find(|(_, s)| s.name == name)
 }
 
-// SAFETY: `#[repr(C)]`, every field `T`: no padding, any bit pattern valid.
-unsafe impl bytemuck::Zeroable for RideOutcome<f32> {}
-unsafe impl bytemuck::Pod for RideOutcome<f32> {}
-unsafe impl bytemuck::Zeroable for RideOutcome<f64> {}
-unsafe impl bytemuck::Pod for RideOutcome<f64> {}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -14,7 +14,6 @@
 //! The road profile of `profile = "file"` is not a per-scenario number: it is
 //! loaded once per study into [`super::RideTables`].
 
-use crate::num::real::Real;
 use crate::registry::{Kind, ParamSpec, param_registry};
 
 /// Values of `profile`.
@@ -173,21 +172,6 @@ pub const RIDE_PATH_PARAMS: &[ParamSpec] = &[ParamSpec {
 pub fn ride_param_specs() -> impl Iterator<Item = &'static ParamSpec> {
     RIDE_PARAMS.iter().chain(RIDE_PATH_PARAMS.iter())
 }
-
-impl<T: Real> RideParams<T> {
-    /// Choice or boolean field as an index.
-    #[inline(always)]
-    pub fn code(v: T) -> u32 {
-        v.f64().round() as u32
-    }
-}
-
-// SAFETY: `RideParams<T>` is `#[repr(C)]` and every field is `T`, so it has no
-// padding; for `T = f32 | f64` every bit pattern is valid and zero is valid.
-unsafe impl bytemuck::Zeroable for RideParams<f32> {}
-unsafe impl bytemuck::Pod for RideParams<f32> {}
-unsafe impl bytemuck::Zeroable for RideParams<f64> {}
-unsafe impl bytemuck::Pod for RideParams<f64> {}
 
 #[cfg(test)]
 mod tests {
