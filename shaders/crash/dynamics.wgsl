@@ -73,6 +73,10 @@ struct StepReport {
     // The deepest a body contact sphere is into the floor, m.
     floor_depth_m: f32,
     ischial_along_seat: f32,
+    // Kinetic energy (J) and momentum (kg m/s) of occupant and chair, the
+    // energy audit's inputs (kinetic_and_momentum).
+    kinetic_j: f32,
+    momentum: vec2<f32>,
 }
 
 struct OccPoint {
@@ -526,6 +530,20 @@ fn segment_cg(fr: OccFrame, seg: u32) -> OccPoint {
     return point(fr, seg, s.cg[seg]);
 }
 
+// kinetic_and_momentum: occupant and chair, vehicle frame.
+fn kinetic_and_momentum(fr: OccFrame, chair: ChairFrame, rep: ptr<function, StepReport>) {
+    var kinetic = 0.5 * (s.chair_mass * dot2(chair.v, chair.v) + s.chair_inertia * chair.omega * chair.omega);
+    var momentum = chair.v * s.chair_mass;
+    for (var seg = 0u; seg < 4u; seg++) {
+        let v = segment_cg(fr, seg).v;
+        let w = fr.omega[seg];
+        kinetic = kinetic + 0.5 * (s.seg_mass[seg] * dot2(v, v) + s.seg_inertia[seg] * w * w);
+        momentum = momentum + v * s.seg_mass[seg];
+    }
+    (*rep).kinetic_j = kinetic;
+    (*rep).momentum = momentum;
+}
+
 // The occupant mass matrix at q from the segment CG Jacobians.
 fn occupant_inertia(fr: OccFrame) -> array<array<f32, 6>, 6> {
     var m: array<array<f32, 6>, 6>;
@@ -652,6 +670,7 @@ fn accelerations_at(trig: Trig) -> StepReport {
     forces = Forces();
     var rep: StepReport;
     rep.pulse_mps2 = load.pulse;
+    kinetic_and_momentum(fr, chair, &rep);
 
     // --- Wheelchair on the floor: tyres, and frame strikes. ---
     let rear_law = ContactLaw(s.tyre.stiffness, s.tyre.damping, s.mu_rear);

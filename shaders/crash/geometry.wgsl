@@ -75,6 +75,9 @@ const CUSHION_BOTTOM_M = 0.04;
 const SHELL_STIFFNESS = 1.0e8;
 const PADDED_MAX_PENETRATION_M = 0.12;
 const SHELL_DAMPING = 2.0e3;
+// The energy audit's allowance (twins of geometry.rs).
+const ENERGY_GAIN_FRACTION = 0.05;
+const ENERGY_GAIN_FLOOR_J = 10.0;
 const TIP_LIFT_M = 0.05;
 // The rest criterion that ends a run (twins of geometry.rs).
 const REST_SPEED_MPS = 0.05;

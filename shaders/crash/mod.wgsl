@@ -105,6 +105,12 @@ struct Tracker {
     joint_overrun: f32,
     // The deepest a body part went into the floor, m.
     floor_depth_m: f32,
+    // The energy audit (Tracker's kinetic0_j and the rest).
+    kinetic0_j: f32,
+    load_work_j: f32,
+    load_work_in_j: f32,
+    energy_excess_j: f32,
+    audit_started: u32,
     // When the pulse is over, s; consecutive steps at rest after it, and
     // the steps at rest that end the run.
     pulse_end_s: f32,
@@ -126,6 +132,7 @@ fn tracker_new(trig: Trig) -> Tracker {
     t.out.slide_threshold_g = s.slide_threshold_g;
     t.joint_overrun = -1.0;
     t.floor_depth_m = -1.0;
+    t.energy_excess_j = -ENERGY_GAIN_FLOOR_J;
     t.hold_steps = max(u32(round_half_away(REST_HOLD_S / s.dt)), 1u);
     t.pulse_end_s = s.pulse.duration_s;
     if s.pulse.shape == PULSE_FILE {
@@ -171,6 +178,18 @@ fn tracker_update(trig: Trig, rep: StepReport) {
     }
     tracker.joint_overrun = max(tracker.joint_overrun, joint_overrun());
     tracker.floor_depth_m = max(tracker.floor_depth_m, rep.floor_depth_m);
+    // The energy audit (the first report is the onset's).
+    if tracker.audit_started == 0u {
+        tracker.kinetic0_j = rep.kinetic_j;
+        tracker.audit_started = 1u;
+    }
+    let gain = rep.kinetic_j - tracker.kinetic0_j - tracker.load_work_j;
+    let allowed = ENERGY_GAIN_FRACTION * tracker.load_work_in_j;
+    tracker.energy_excess_j = max(tracker.energy_excess_j, gain - allowed);
+    let load = s.gravity + vec2<f32>(s.facing * rep.pulse_mps2, 0.0);
+    let work = dot2(load, rep.momentum) * s.dt;
+    tracker.load_work_j = tracker.load_work_j + work;
+    tracker.load_work_in_j = tracker.load_work_in_j + max(work, 0.0);
     // Off the seat: the hip joint past the seat's front edge.
     if p.hip_on_seat > s.seat.length {
         tracker.out.ejected = 1.0;
@@ -269,7 +288,9 @@ fn tracker_finish(status_in: u32) -> CrashOutcome {
     let tipped_over = pitch > s.tip_angle_forward || -pitch > s.tip_angle_rearward;
     let lifted = tracker.out.wheelie > 0.5;
     var final_status = status_in;
-    if final_status == STATUS_OK && tracker.joint_overrun > 0.0 {
+    if final_status == STATUS_OK && tracker.energy_excess_j > ENERGY_GAIN_FLOOR_J {
+        final_status = STATUS_ENERGY_GAIN;
+    } else if final_status == STATUS_OK && tracker.joint_overrun > 0.0 {
         final_status = STATUS_JOINT_LIMIT;
     } else if final_status == STATUS_OK && tracker.floor_depth_m > MAX_PENETRATION_M {
         final_status = STATUS_PENETRATED;

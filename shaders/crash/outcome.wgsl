@@ -37,3 +37,4 @@ const STATUS_NONFINITE: u32 = 1u;
 const STATUS_UNSTABLE: u32 = 2u;
 const STATUS_JOINT_LIMIT: u32 = 3u;
 const STATUS_PENETRATED: u32 = 4u;
+const STATUS_ENERGY_GAIN: u32 = 5u;

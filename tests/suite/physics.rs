@@ -9,7 +9,9 @@ use chairsim::models::crash::params::CrashParams;
 use chairsim::models::crash::pulse::G;
 use chairsim::models::crash::{CrashOutcome, Tables, run_setup, simulate};
 
-use crate::harness::crash::params;
+use chairsim::num::vec2::v2;
+
+use crate::harness::crash::{RAIL_REFERENCE_FIXED, params};
 
 /// Every step's state and report after the onset, to `sim_duration_ms`
 /// (past the point at rest where a run ends).
@@ -343,6 +345,86 @@ fn energy_is_conserved_without_friction_and_damping() {
         ratio > 1.6 && ratio < 2.6,
         "error ratio on halving dt: {ratio}"
     );
+}
+
+// ------------------------------------------------------------ energy audit
+
+#[test]
+fn the_energy_audit_passes_a_conservative_run_and_its_kinetic_energy_is_the_work_done() {
+    use chairsim::models::crash::outcome::STATUS_OK;
+    // The conservative run drops and bounces every body under gravity and
+    // a constant 2 g pulse: kinetic energy comes and goes, and all of it is
+    // the body load's work less what the springs hold. The audit must not
+    // call that a gain, and its inputs must balance: the gain of kinetic
+    // energy over the work equals the loss of the rest of the mechanical
+    // energy (springs and body-load potential), step by step.
+    let s = Setup::new(&conservative(0.1));
+    let tables = Tables::default();
+    let out = run_setup(&s, &tables, 0, &mut |_, _, _| {});
+    assert_eq!(out.status, STATUS_OK as f64, "{out:?}");
+    let mut st = CrashState::initial(&s);
+    let (mut work, mut start, mut worst, mut ke_max) = (0.0, None, 0.0_f64, 0.0_f64);
+    for _ in 0..s.sim_steps {
+        // The report is the step's start state's, as in the tracker.
+        let rep = step(&s, &mut st, &tables);
+        let (ke0, el0) = *start.get_or_insert((rep.kinetic_j, rep.elastic_j));
+        ke_max = ke_max.max(rep.kinetic_j);
+        let residual = (rep.kinetic_j - ke0) + (rep.elastic_j - el0) - work;
+        worst = worst.max(residual.abs());
+        let load = s.gravity + v2(s.facing * rep.pulse_mps2, 0.0);
+        work += load.dot(rep.momentum) * s.dt;
+    }
+    assert!(ke_max > 50.0, "the run must be energetic: KE {ke_max} J");
+    // The mechanical energy's own error bound (5e-3 of the kinetic scale,
+    // energy_is_conserved_without_friction_and_damping) and, for summing
+    // the work on the start-of-step momentum where the step moves on the
+    // new one, dt b·(p_end − p_0): a telescoping sum, well under a joule.
+    eprintln!("energy audit residual {worst:.4} J of {ke_max:.1} J");
+    assert!(
+        worst < 5e-3 * ke_max + 1.0,
+        "residual {worst} J of {ke_max} J"
+    );
+}
+
+#[test]
+fn a_run_that_makes_energy_is_not_ok() {
+    use chairsim::models::crash::outcome::STATUS_ENERGY_GAIN;
+    // Issue 11: nothing checked that a run kept to the energy the loads put
+    // in. Negative seat damping pumps energy into the occupant at every
+    // bounce on the cushion, as an integrator instability does: the audit
+    // must flag it, where the same run with the damping's sign flipped is ok.
+    let tables = Tables::default();
+    let mut s = Setup::new(&params(&[("obstacle", 0.0), ("pulse_peak_g", 0.0)]));
+    s.seat_law.damping = -800.0;
+    let out = run_setup(&s, &tables, 0, &mut |_, _, _| {});
+    assert_eq!(out.status, STATUS_ENERGY_GAIN as f64, "{out:?}");
+    s.seat_law.damping = 800.0;
+    let out = run_setup(&s, &tables, 0, &mut |_, _, _| {});
+    assert_eq!(out.status, 0.0, "{out:?}");
+}
+
+#[test]
+fn a_padded_contact_entered_across_its_end_is_not_ok() {
+    use chairsim::models::crash::outcome::STATUS_ENERGY_GAIN;
+    // Issue 11: rail-reference scenario 1595 (seed 42). The chair tips
+    // back over, and at 1.62 s the occupant, upside down behind it,
+    // slides into the backrest's strip across its end already 10 cm deep:
+    // the padding's densification pushed with 640 kN from the first step
+    // and made 9 kJ of kinetic energy out of nothing (HIC15 35 000, the
+    // chair pitched 199 deg). It was status ok.
+    let o = [
+        ("mu_seat", 0.3450126164383561),
+        ("mu_footrest", 0.71278900741342),
+        ("mu_wheel_floor", 0.4453210334005284),
+        ("footrest_angle_deg", 21.56496588540452),
+        ("recline_deg", 16.542225349309),
+        ("tilt_deg", 1.4554875938352907),
+        ("occupant_mass_kg", 103.81339475635444),
+        ("obstacle_distance_m", 0.39160189692584163),
+        ("rear_brakes", 1.0),
+    ];
+    let out = outcome(&[&o[..], &RAIL_REFERENCE_FIXED[..]].concat());
+    assert_eq!(out.status, STATUS_ENERGY_GAIN as f64, "{out:?}");
 }
 
 fn outcome(o: &[(&str, f64)]) -> CrashOutcome<f64> {

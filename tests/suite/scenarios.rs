@@ -12,7 +12,7 @@ use chairsim::models::crash::{
 };
 use chairsim::num::vec2::v2;
 
-use crate::harness::crash::{ISO_7176_19, params};
+use crate::harness::crash::{ISO_7176_19, RAIL_REFERENCE_FIXED, params};
 
 fn run(o: &[(&str, f64)]) -> CrashOutcome<f64> {
     simulate(&params(o), &Tables::default())
@@ -394,18 +394,6 @@ fn a_body_sunk_into_a_soft_floor_is_not_ok() {
     );
     assert_eq!(soft.status, STATUS_PENETRATED as f64, "{soft:?}");
 }
-
-/// studies/rail-reference.toml's fixed values: 5 g for 200 ms, a free
-/// chair, the table.
-const RAIL_REFERENCE_FIXED: [(&str, f64); 7] = [
-    ("pulse_peak_g", 5.0),
-    ("pulse_duration_ms", 200.0),
-    ("tiedowns", 0.0),
-    ("obstacle", 1.0),
-    ("obstacle_height_m", 0.72),
-    ("obstacle_stiffness_n_per_m", 2e5),
-    ("obstacle_damping_ns_per_m", 400.0),
-];
 
 #[test]
 fn the_seat_edge_holds_the_thighs_of_an_occupant_wedged_at_the_table() {

@@ -170,6 +170,11 @@ pub struct StepReport<T> {
     pub ischial_along_seat: T,
     /// Elastic energy stored in contacts, joints, stops and tethers, J.
     pub elastic_j: T,
+    /// Kinetic energy of occupant and chair in the vehicle frame, J, and
+    /// their momentum, kg m/s: the energy audit's inputs
+    /// ([`kinetic_and_momentum`]).
+    pub kinetic_j: T,
+    pub momentum: V2<T>,
 }
 
 /// An occupant point with its Jacobian: translation plus up to two angle
@@ -225,6 +230,8 @@ pub struct TrackedReport<T> {
     pub floor_n: [T; N_FLOOR_PARTS],
     pub floor_speed: [T; N_FLOOR_PARTS],
     pub floor_depth_m: T,
+    pub kinetic_j: T,
+    pub momentum: V2<T>,
 }
 
 impl<T: Lane> TrackedReport<T> {
@@ -239,6 +246,8 @@ impl<T: Lane> TrackedReport<T> {
             floor_n: r.floor_n,
             floor_speed: r.floor_speed,
             floor_depth_m: r.floor_depth_m,
+            kinetic_j: r.kinetic_j,
+            momentum: r.momentum,
         }
     }
 }
@@ -867,6 +876,29 @@ fn segment_cgs<T: Lane>(s: &Setup<T>, fr: &OccFrame<T>) -> [OccPoint<T>; 4] {
     ]
 }
 
+/// Kinetic energy (J) and momentum (kg m/s) of occupant and chair in the
+/// vehicle frame, from the segment CG velocities `cgs` and the chair's:
+/// Σ ½ m |v|² + ½ I ω² (the same as ½ vᵀ M v, without the matrix).
+#[inline(always)]
+fn kinetic_and_momentum<T: Lane>(
+    s: &Setup<T>,
+    cgs: &[OccPoint<T>; 4],
+    fr: &OccFrame<T>,
+    chair: &ChairFrame<T>,
+) -> (T, V2<T>) {
+    let half = T::of(0.5);
+    let mut kinetic =
+        half * (s.chair_mass * chair.v.dot(chair.v) + s.chair_inertia * chair.omega * chair.omega);
+    let mut momentum = chair.v.scale(s.chair_mass);
+    for seg in 0..4 {
+        let v = cgs[seg].v;
+        let w = fr.omega[seg];
+        kinetic = kinetic + half * (s.seg_mass[seg] * v.dot(v) + s.seg_inertia[seg] * w * w);
+        momentum += v.scale(s.seg_mass[seg]);
+    }
+    (kinetic, momentum)
+}
+
 /// The occupant mass matrix at q, M = Σ m Jᵀ J + Σ I eeᵀ, from the segment
 /// CG Jacobians `cgs` ([`segment_cgs`]).
 #[inline(always)]
@@ -997,6 +1029,7 @@ fn accelerations_at<T: Lane>(
     // its sqrt/divide chain overlaps the contact evaluation below instead of
     // waiting for it (the same arithmetic as factoring after the contacts).
     let cgs = segment_cgs(s, &fr);
+    let (kinetic_j, momentum) = kinetic_and_momentum(s, &cgs, &fr, &chair);
     let mut m = occupant_inertia(s, &cgs);
     for i in 0..6 {
         let pinned = s.occ_free[i].le(z);
@@ -1480,6 +1513,8 @@ fn accelerations_at<T: Lane>(
         castor_at,
         ischial_along_seat,
         elastic_j,
+        kinetic_j,
+        momentum,
     }
 }
 

@@ -164,6 +164,23 @@ pub const PADDED_MAX_PENETRATION_M: f64 = 0.12;
 /// bottoming out dissipates as a real seat or backrest does instead of
 /// rebounding elastically.
 pub const SHELL_DAMPING: f64 = 2.0e3;
+/// The energy audit: in the vehicle frame only gravity and the pulse do
+/// work on occupant and chair (every contact, belt, joint and tyre is a
+/// spring that stores or a damper or friction that dissipates), so the
+/// kinetic energy can exceed its value at the onset by no more than the
+/// work the body load has done since (plus the static springs' energy,
+/// a few joules). A run whose kinetic energy does exceed it by more than
+/// `ENERGY_GAIN_FRACTION` of the load's positive work plus
+/// `ENERGY_GAIN_FLOOR_J` made energy out of nothing, and its status is
+/// `energy_gain`. Issue 11: in healthy runs the excess stays under 0.04 J
+/// (rail-reference, 99.9 % of 10 000) and under 0.2 % of the work
+/// (studies/iso7176-road.toml, all 2000); a padded contact that a body part
+/// slid into across the surface's end, already 10 cm deep, made up to
+/// 12 kJ in one rail-reference run. The fraction allows for the
+/// integrator's energy error at the stiffest contacts the valid ranges
+/// allow ((ω dt)² of a few per cent).
+pub const ENERGY_GAIN_FRACTION: f64 = 0.05;
+pub const ENERGY_GAIN_FLOOR_J: f64 = 10.0;
 /// Trailing-wheel lift that counts as tipped, m.
 pub const TIP_LIFT_M: f64 = 0.05;
 /// The run ends when occupant and chair have been at rest relative to the

@@ -31,7 +31,7 @@ pub struct CrashGlobals {
 }
 
 /// Words of the WGSL `Tracker` (outcome bookkeeping; opaque to the host).
-pub const TRACKER_WORDS: usize = 50;
+pub const TRACKER_WORDS: usize = 56;
 
 /// A scenario's run between dispatches (WGSL `CrashProgress`): the state,
 /// the head-injury and outcome trackers, and where the run stands.
@@ -216,7 +216,8 @@ pub const CRASH_OUTCOME: ShaderFile =
             STATUS_NONFINITE,
             STATUS_UNSTABLE,
             STATUS_JOINT_LIMIT,
-            STATUS_PENETRATED
+            STATUS_PENETRATED,
+            STATUS_ENERGY_GAIN
         )
     });
 
@@ -299,6 +300,8 @@ pub const CRASH_GEOMETRY: ShaderFile = shader_file!(
             SHELL_STIFFNESS,
             SHELL_DAMPING,
             PADDED_MAX_PENETRATION_M,
+            ENERGY_GAIN_FRACTION,
+            ENERGY_GAIN_FLOOR_J,
             TIP_LIFT_M,
             REST_SPEED_MPS,
             REST_RATE_RAD_PER_S,

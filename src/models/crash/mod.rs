@@ -19,13 +19,14 @@ use dynamics::{
     CrashState, FLOOR_PART_CODES, N_OBSTACLE_PARTS, StepReport, TrackedReport, Trig, step_at,
 };
 use geometry::{
-    Gather, HEAD, KNEE_EXTENSION_STOP_SHORT_RAD, KNEE_FLEXION_LIMIT_RAD,
-    KNEE_HYPEREXTENSION_LIMIT_RAD, LUMBAR_EXTENSION_LIMIT_RAD, LUMBAR_FLEXION_LIMIT_RAD,
-    MAX_PENETRATION_M, NECK_EXTENSION_LIMIT_RAD, NECK_FLEXION_LIMIT_RAD, PELVIS, REST_HOLD_S,
-    REST_RATE_RAD_PER_S, REST_SPEED_MPS, SHANK, Setup, TIP_LIFT_M, TORSO,
+    ENERGY_GAIN_FLOOR_J, ENERGY_GAIN_FRACTION, Gather, HEAD, KNEE_EXTENSION_STOP_SHORT_RAD,
+    KNEE_FLEXION_LIMIT_RAD, KNEE_HYPEREXTENSION_LIMIT_RAD, LUMBAR_EXTENSION_LIMIT_RAD,
+    LUMBAR_FLEXION_LIMIT_RAD, MAX_PENETRATION_M, NECK_EXTENSION_LIMIT_RAD, NECK_FLEXION_LIMIT_RAD,
+    PELVIS, REST_HOLD_S, REST_RATE_RAD_PER_S, REST_SPEED_MPS, SHANK, Setup, TIP_LIFT_M, TORSO,
 };
 use outcome::{
-    STATUS_JOINT_LIMIT, STATUS_NONFINITE, STATUS_OK, STATUS_PENETRATED, STATUS_UNSTABLE,
+    STATUS_ENERGY_GAIN, STATUS_JOINT_LIMIT, STATUS_NONFINITE, STATUS_OK, STATUS_PENETRATED,
+    STATUS_UNSTABLE,
 };
 use pulse::G;
 
@@ -97,6 +98,7 @@ pub const TRACE_COLUMNS: &[&str] = &[
     "obstacle_force_n",
     "floor_body_force_n",
     "energy_j",
+    "kinetic_energy_j",
     "pelvis_behind_backrest_m",
     "lumbar_angle_deg",
     "neck_angle_deg",
@@ -187,6 +189,16 @@ struct Tracker<T> {
     joint_overrun: T,
     /// The deepest a body part went into the floor, m.
     floor_depth_m: T,
+    /// The energy audit ([`ENERGY_GAIN_FRACTION`]): the kinetic energy at
+    /// the onset, J; the work of the body load (gravity and pulse) since, J,
+    /// and the sum of its positive steps, J; the largest excess of the
+    /// kinetic energy's gain over that work and its allowance, J.
+    kinetic0_j: T,
+    load_work_j: T,
+    load_work_in_j: T,
+    energy_excess_j: T,
+    /// Whether the audit has its onset values (the first update's report).
+    audit_started: bool,
     /// When the pulse is over, s from the onset.
     pulse_end_s: T,
     /// Consecutive steps at rest after the pulse (a whole number).
@@ -218,6 +230,11 @@ impl<T: Lane> Tracker<T> {
             pitch_extreme: T::zero(),
             joint_overrun: T::of(-1.0),
             floor_depth_m: T::of(-1.0),
+            kinetic0_j: T::zero(),
+            load_work_j: T::zero(),
+            load_work_in_j: T::zero(),
+            energy_excess_j: T::of(-ENERGY_GAIN_FLOOR_J),
+            audit_started: false,
             pulse_end_s,
             rest_steps: T::zero(),
             hold_steps: num_traits::Float::round(hold).f64().max(1.0),
@@ -261,6 +278,19 @@ impl<T: Lane> Tracker<T> {
         out.wheelie = T::select(lift.gt(T::of(TIP_LIFT_M)), one, out.wheelie);
         self.joint_overrun = self.joint_overrun.max(joint_overrun(s, st));
         self.floor_depth_m = self.floor_depth_m.max(rep.floor_depth_m);
+        // The energy audit. The report is the step's start state's, so the
+        // first one is the onset's.
+        if !self.audit_started {
+            self.kinetic0_j = rep.kinetic_j;
+            self.audit_started = true;
+        }
+        let gain = rep.kinetic_j - self.kinetic0_j - self.load_work_j;
+        let allowed = T::of(ENERGY_GAIN_FRACTION) * self.load_work_in_j;
+        self.energy_excess_j = self.energy_excess_j.max(gain - allowed);
+        let load = s.gravity + v2(s.facing * rep.pulse_mps2, z);
+        let work = load.dot(rep.momentum) * s.dt;
+        self.load_work_j = self.load_work_j + work;
+        self.load_work_in_j = self.load_work_in_j + work.max(z);
         // Off the seat: the hip joint past the seat's front edge. (The
         // ischial point, used before, swings 0.1 m along the seat when the
         // pelvis rotates 90°, and so counted occupants still seated.)
@@ -348,6 +378,8 @@ impl<T: Lane> Tracker<T> {
         let lifted = lane(o.wheelie) > <T::Scalar as Real>::of(0.5);
         let status = if status != STATUS_OK {
             status
+        } else if lane(self.energy_excess_j) > <T::Scalar as Real>::of(ENERGY_GAIN_FLOOR_J) {
+            STATUS_ENERGY_GAIN
         } else if lane(self.joint_overrun) > <T::Scalar as Real>::of(0.0) {
             STATUS_JOINT_LIMIT
         } else if lane(self.floor_depth_m) > <T::Scalar as Real>::of(MAX_PENETRATION_M) {
@@ -508,6 +540,7 @@ pub fn simulate_traced<T: Real>(
             rep.obstacle_n.iter().map(|v| v.f64()).sum(),
             rep.floor_n.iter().map(|v| v.f64()).sum(),
             dynamics::mechanical_energy(s, st, tables).f64(),
+            rep.kinetic_j.f64(),
             pelvis_behind_backrest(s, st, &trig).f64(),
             joints[0].f64() * deg,
             joints[1].f64() * deg,

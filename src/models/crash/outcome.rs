@@ -17,7 +17,14 @@ pub const CONTACT_PARTS: &[&str] = &[
 ];
 
 /// Labels of `status`, in code order.
-pub const STATUSES: &[&str] = &["ok", "nonfinite", "unstable", "joint_limit", "penetrated"];
+pub const STATUSES: &[&str] = &[
+    "ok",
+    "nonfinite",
+    "unstable",
+    "joint_limit",
+    "penetrated",
+    "energy_gain",
+];
 pub const STATUS_OK: u32 = 0;
 pub const STATUS_NONFINITE: u32 = 1;
 pub const STATUS_UNSTABLE: u32 = 2;
@@ -30,6 +37,11 @@ pub const STATUS_JOINT_LIMIT: u32 = 3;
 /// [`MAX_PENETRATION_M`](super::geometry::MAX_PENETRATION_M): a floor that
 /// soft is not a floor (`floor_stiffness_n_per_m` reaches down to 10³ N/m).
 pub const STATUS_PENETRATED: u32 = 4;
+/// The kinetic energy grew past the work gravity and the pulse did, beyond
+/// the audit's allowance
+/// ([`ENERGY_GAIN_FRACTION`](super::geometry::ENERGY_GAIN_FRACTION)): the
+/// integration made energy, so nothing after it is physics.
+pub const STATUS_ENERGY_GAIN: u32 = 5;
 
 output_registry! {
     /// One scenario's outcome, mirrored field for field by the WGSL kernel.
@@ -103,7 +115,7 @@ output_registry! {
         "The run reached sim_duration_ms with the occupant or chair still moving relative to the vehicle: its maxima may be short of the event's."
         => Headline::probability(5);
     status: OutputKind::Label(STATUSES), "label",
-        "\"ok\", or why the scenario failed: \"nonfinite\" (a NaN or infinity in the state), \"unstable\" (a speed above 200 m/s or the hip 50 m away), \"joint_limit\" (a joint past its anatomical range of motion by more than 15 deg), \"penetrated\" (a body part more than 80 mm into the floor).";
+        "\"ok\", or why the scenario failed: \"nonfinite\" (a NaN or infinity in the state), \"unstable\" (a speed above 200 m/s or the hip 50 m away), \"joint_limit\" (a joint past its anatomical range of motion by more than 15 deg), \"penetrated\" (a body part more than 80 mm into the floor), \"energy_gain\" (the kinetic energy exceeded the work of gravity and the pulse by more than 5 % of it plus 10 J: the integration made energy; a smaller dt_ms or softer contacts may cure it).";
 }
 
 /// Looks an output up by name.

@@ -23,3 +23,15 @@ pub const ISO_7176_19: &[(&str, f64)] = &[
     ("lap_belt_angle_deg", 45.0),
     ("obstacle", 0.0),
 ];
+
+/// studies/rail-reference.toml's fixed values: 5 g for 200 ms, a free
+/// chair, the table.
+pub const RAIL_REFERENCE_FIXED: [(&str, f64); 7] = [
+    ("pulse_peak_g", 5.0),
+    ("pulse_duration_ms", 200.0),
+    ("tiedowns", 0.0),
+    ("obstacle", 1.0),
+    ("obstacle_height_m", 0.72),
+    ("obstacle_stiffness_n_per_m", 2e5),
+    ("obstacle_damping_ns_per_m", 400.0),
+];
