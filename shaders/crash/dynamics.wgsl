@@ -48,6 +48,7 @@ struct CrashState {
     occ_q: array<f32, 6>,
     occ_v: array<f32, 6>,
     slip: array<f32, 25>,
+    entered: array<f32, 25>,
     time_s: f32,
 }
 
@@ -272,6 +273,16 @@ struct Hit {
     along: f32,
 }
 
+// entered_depth: the depth a padded chair surface or edge contact acts
+// with (−1 when not engaged); engages only from the front, then holds
+// (Rust twin).
+fn entered_depth(depth: f32, closing: f32, max_depth: f32, slot: u32) -> f32 {
+    let from_front = depth <= 2.0 * max(closing, 0.0) * s.dt + ENTRY_SLACK_M;
+    let engaged = depth > 0.0 && depth <= max_depth && (st.entered[slot] > 0.5 || from_front);
+    st.entered[slot] = select(0.0, 1.0, engaged);
+    return select(-1.0, depth, engaged);
+}
+
 // Contact of an occupant point with a chair surface.
 fn chair_surface_contact(
     ch: ChairFrame,
@@ -289,15 +300,19 @@ fn chair_surface_contact(
     let rel = pt.p - o;
     let along = dot2(rel, t);
     let inside = along >= 0.0 && along <= surf.length;
-    let depth = select(-1.0, -dot2(rel, n), inside && enabled > 0.0);
     let at = chair_at(ch, pt.p);
     let vrel = pt.v - at.v;
+    let hold = select(MAX_PENETRATION_M, PADDED_MAX_PENETRATION_M, shell_k > 0.0);
+    var depth = select(-1.0, -dot2(rel, n), inside && enabled > 0.0);
+    if shell_k > 0.0 {
+        depth = entered_depth(depth, -dot2(vrel, n), hold, slot);
+    }
     let nf = contact_force(
         depth,
         -dot2(vrel, n),
         dot2(vrel, t),
         law,
-        select(MAX_PENETRATION_M, PADDED_MAX_PENETRATION_M, shell_k > 0.0),
+        hold,
         shell_k,
         slot,
     );
@@ -327,12 +342,17 @@ fn edge_contact(
     let face = Surface(origin, tangent, normal, length);
     let probe = face_probe(fr, seg, face, e.p, enabled);
     let vrel = e.v - probe.point.v;
+    let hold = select(MAX_PENETRATION_M, PADDED_MAX_PENETRATION_M, shell_k > 0.0);
+    var depth = probe.depth;
+    if shell_k > 0.0 {
+        depth = entered_depth(depth, -dot2(vrel, probe.normal), hold, slot);
+    }
     let nf = contact_force(
-        probe.depth,
+        depth,
         -dot2(vrel, probe.normal),
         dot2(vrel, probe.tangent),
         law,
-        select(MAX_PENETRATION_M, PADDED_MAX_PENETRATION_M, shell_k > 0.0),
+        hold,
         shell_k,
         slot,
     );

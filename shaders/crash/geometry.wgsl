@@ -69,6 +69,7 @@ const KNEE_HYPEREXTENSION_LIMIT_RAD = -0.43633231299858233;
 const BELT_DAMPING = 300.0;
 const BELT_UNLOADING_DAMPING = 1.0e4;
 const MAX_PENETRATION_M = 0.08;
+const ENTRY_SLACK_M = 1.0e-3;
 // The padding's compressed-through depth and the shell under it (twins of
 // geometry.rs CUSHION_BOTTOM_M, SHELL_STIFFNESS, SHELL_DAMPING).
 const CUSHION_BOTTOM_M = 0.04;

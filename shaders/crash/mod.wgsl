@@ -21,6 +21,8 @@ struct CrashGlobals {
 struct CrashProgress {
     state: CrashState,
     injury: HeadInjury,
+    // Explicit, so the Rust mirror's offsets match (Tracker is 8-aligned).
+    pad: u32,
     tracker: Tracker,
     run: Run,
 }

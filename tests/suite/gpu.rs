@@ -133,6 +133,7 @@ fn crash_state_and_globals_mirror_the_rust_layout() {
         ("occ_q", offset_of!(CrashState<f32>, occ_q)),
         ("occ_v", offset_of!(CrashState<f32>, occ_v)),
         ("slip", offset_of!(CrashState<f32>, slip)),
+        ("entered", offset_of!(CrashState<f32>, entered)),
         ("time_s", offset_of!(CrashState<f32>, time_s)),
     ];
     let p = CrashParams::defaults().cast::<f32>();
@@ -153,6 +154,7 @@ fn crash_state_and_globals_mirror_the_rust_layout() {
     let progress = vec![
         ("state", offset_of!(CrashProgress, state)),
         ("injury", offset_of!(CrashProgress, injury)),
+        ("pad", offset_of!(CrashProgress, pad)),
         ("tracker", offset_of!(CrashProgress, tracker)),
         ("run", offset_of!(CrashProgress, run)),
     ];

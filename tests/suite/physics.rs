@@ -404,14 +404,16 @@ fn a_run_that_makes_energy_is_not_ok() {
 }
 
 #[test]
-fn a_padded_contact_entered_across_its_end_is_not_ok() {
-    use chairsim::models::crash::outcome::STATUS_ENERGY_GAIN;
-    // Issue 11: rail-reference scenario 1595 (seed 42). The chair tips
-    // back over, and at 1.62 s the occupant, upside down behind it,
-    // slides into the backrest's strip across its end already 10 cm deep:
-    // the padding's densification pushed with 640 kN from the first step
-    // and made 9 kJ of kinetic energy out of nothing (HIC15 35 000, the
-    // chair pitched 199 deg). It was status ok.
+fn a_body_part_that_reaches_the_padding_from_behind_meets_nothing() {
+    use chairsim::models::crash::outcome::STATUS_OK;
+    // Issue 11: rail-reference scenario 1595 (seed 42). The chair goes over
+    // backwards, and at 1.62 s the occupant, upside down behind it, slid
+    // into the backrest's strip across its end already 10 cm deep: the
+    // padding's densification pushed with 640 kN from the first step and
+    // made 9 kJ of kinetic energy out of nothing (HIC15 35 000; status ok,
+    // then energy_gain once the audit came). A padded contact now engages
+    // only from its front: the run is ok, and no contact force comes near
+    // that.
     let o = [
         ("mu_seat", 0.3450126164383561),
         ("mu_footrest", 0.71278900741342),
@@ -423,8 +425,19 @@ fn a_padded_contact_entered_across_its_end_is_not_ok() {
         ("obstacle_distance_m", 0.39160189692584163),
         ("rear_brakes", 1.0),
     ];
-    let out = outcome(&[&o[..], &RAIL_REFERENCE_FIXED[..]].concat());
-    assert_eq!(out.status, STATUS_ENERGY_GAIN as f64, "{out:?}");
+    let s = Setup::new(&params(&[&o[..], &RAIL_REFERENCE_FIXED[..]].concat()));
+    let (mut back, mut seat) = (0.0_f64, 0.0_f64);
+    let out = run_setup(&s, &Tables::default(), 1, &mut |_, _, rep| {
+        back = back.max(rep.back_normal_n);
+        seat = seat.max(rep.seat_normal_n);
+    });
+    assert_eq!(out.status, STATUS_OK as f64, "{out:?}");
+    // The occupant's whole weight at the pulse's 5 g is 5 kN.
+    assert!(
+        back < 20e3 && seat < 20e3,
+        "backrest {back:.0} N, seat {seat:.0} N"
+    );
+    assert!(out.hic15 < 1000.0, "HIC15 {}", out.hic15);
 }
 
 fn outcome(o: &[(&str, f64)]) -> CrashOutcome<f64> {

@@ -25,7 +25,7 @@
 
 use super::Tables;
 use super::geometry::{
-    CHEST_THIGH_DAMPING, CHEST_THIGH_STIFFNESS, CUSHION_BOTTOM_M, ContactLaw, HEAD,
+    CHEST_THIGH_DAMPING, CHEST_THIGH_STIFFNESS, CUSHION_BOTTOM_M, ContactLaw, ENTRY_SLACK_M, HEAD,
     JOINT_HARD_STOP_DAMPING, JOINT_HARD_STOP_STIFFNESS, KNEE_EXTENSION_STOP_SHORT_RAD,
     KNEE_FLEXION_ROM_RAD, KNEE_FLEXION_STOP_RAD, KNEE_HYPEREXTENSION_ROM_RAD, KNEE_STOP_DAMPING,
     KNEE_STOP_STIFFNESS, LUMBAR_EXTENSION_ROM_RAD, LUMBAR_EXTENSION_STOP_RAD,
@@ -83,6 +83,9 @@ pub struct CrashState<T> {
     pub occ_v: [T; 6],
     /// Elastic tangential displacement of each contact's stick–slip element, m.
     pub slip: [T; N_CONTACTS],
+    /// 1 while a padded chair surface or edge contact is engaged, having
+    /// been entered from its front ([`entered_depth`]); 0 otherwise.
+    pub entered: [T; N_CONTACTS],
     /// Time from the pulse onset, s (negative while settling).
     pub time_s: T,
 }
@@ -103,6 +106,7 @@ impl<T: Lane> CrashState<T> {
             occ_q: [s.hip0.x, s.hip0.z, z, z, z, z],
             occ_v: [z; 6],
             slip: [z; N_CONTACTS],
+            entered: [z; N_CONTACTS],
             time_s: -(s.dt * T::of(s.settle_steps as f64)),
         }
     }
@@ -118,6 +122,7 @@ impl<T: Lane> CrashState<T> {
             occ_q: std::array::from_fn(|j| self.occ_q[j].lane(i)),
             occ_v: std::array::from_fn(|j| self.occ_v[j].lane(i)),
             slip: std::array::from_fn(|j| self.slip[j].lane(i)),
+            entered: std::array::from_fn(|j| self.entered[j].lane(i)),
             time_s: self.time_s.lane(i),
         }
     }
@@ -437,6 +442,29 @@ fn contact_force<T: Lane, const PADDED: bool>(
     (T::select(off, z, normal), T::select(off, z, ft))
 }
 
+/// The depth a padded chair surface or edge contact (seat, backrest, seat
+/// edge) acts with, and whether it is engaged (`entered`, kept in the
+/// state): it engages only from its front,
+/// at a depth one step of approach gives (twice the closing rate times dt,
+/// plus [`ENTRY_SLACK_M`]), then holds while the point stays in it, down to
+/// `max_depth`. A point that arrives already deep (across the surface's
+/// end, or from behind it: a body part behind a chair gone over) is on the
+/// far side and meets nothing, where a penalty law met it with its whole
+/// depth's force at once (issue 11: 640 kN from the backrest padding in one
+/// step, 9 kJ made in a rail-reference run). −1 when not engaged. The thin
+/// contacts (footrest plate and edge) keep the plain rule: their linear law
+/// carries at most `stiffness × MAX_PENETRATION_M` and the end of a sole
+/// or plate is a face the other meets, which this rule would drop (the
+/// feet then left the plate in the ISO 7176-19 rebound).
+#[inline(always)]
+fn entered_depth<T: Lane>(depth: T, closing: T, max_depth: T, dt: T, entered: &mut T) -> T {
+    let z = T::zero();
+    let from_front = depth.le(T::of(2.0) * closing.max(z) * dt + T::of(ENTRY_SLACK_M));
+    let engaged = depth.gt(z) & depth.le(max_depth) & (entered.gt(T::of(0.5)) | from_front);
+    *entered = T::select(engaged, T::one(), z);
+    T::select(engaged, depth, -T::one())
+}
+
 /// How deep a contact holds: a padded surface (seat, backrest) is thick,
 /// a thin one's far side lies past `MAX_PENETRATION_M`.
 const fn hold_depth_m(padded: bool) -> f64 {
@@ -467,6 +495,7 @@ fn chair_surface_contact<T: Lane, const PADDED: bool>(
     law: &ContactLaw<T>,
     enable: T,
     slip: &mut T,
+    entered: &mut T,
     dt: T,
     f: &mut Forces<T>,
 ) -> Hit<T> {
@@ -477,6 +506,12 @@ fn chair_surface_contact<T: Lane, const PADDED: bool>(
     let depth = T::choose(inside & enable.gt(T::zero()), || -rel.dot(n), || -T::one());
     let (vc, wc) = chair.at(pt.p);
     let vrel = pt.v - vc;
+    let hold = T::of(hold_depth_m(PADDED));
+    let depth = if PADDED {
+        entered_depth(depth, -vrel.dot(n), hold, dt, entered)
+    } else {
+        depth
+    };
     let (nf, ft) = contact_force::<T, PADDED>(
         depth,
         -vrel.dot(n),
@@ -515,6 +550,7 @@ fn edge_contact<T: Lane, const PADDED: bool>(
     law: &ContactLaw<T>,
     enable: T,
     slip: &mut T,
+    entered: &mut T,
     dt: T,
     f: &mut Forces<T>,
 ) -> Hit<T> {
@@ -527,8 +563,14 @@ fn edge_contact<T: Lane, const PADDED: bool>(
     };
     let probe = face_probe(fr, seg, &face, edge_p, enable);
     let vrel = edge_v - probe.point.v;
+    let hold = T::of(hold_depth_m(PADDED));
+    let depth = if PADDED {
+        entered_depth(probe.depth, -vrel.dot(probe.normal), hold, dt, entered)
+    } else {
+        probe.depth
+    };
     let (nf, ft) = contact_force::<T, PADDED>(
-        probe.depth,
+        depth,
         -vrel.dot(probe.normal),
         vrel.dot(probe.tangent),
         law,
@@ -1068,6 +1110,7 @@ fn accelerations_at<T: Lane>(
     let mut floor_n = [z; N_FLOOR_PARTS];
     let mut floor_speed = [z; N_FLOOR_PARTS];
     let slip = &mut st.slip;
+    let entered = &mut st.entered;
     let up = v2(z, T::one());
 
     // --- Wheelchair on the floor: tyres, and frame strikes. ---
@@ -1140,6 +1183,7 @@ fn accelerations_at<T: Lane>(
         &s.seat_law,
         T::one(),
         &mut slip[C_SEAT_ISCHIAL],
+        &mut entered[C_SEAT_ISCHIAL],
         dt,
         &mut f,
     );
@@ -1165,6 +1209,7 @@ fn accelerations_at<T: Lane>(
         &s.seat_law,
         facing_seat,
         &mut slip[C_SEAT_THIGH],
+        &mut entered[C_SEAT_THIGH],
         dt,
         &mut f,
     );
@@ -1184,6 +1229,7 @@ fn accelerations_at<T: Lane>(
                 &s.back_law,
                 T::one(),
                 &mut slip[$slot],
+                &mut entered[$slot],
                 dt,
                 &mut f,
             )
@@ -1209,6 +1255,7 @@ fn accelerations_at<T: Lane>(
         &s.foot_law,
         s.feet_on,
         &mut slip[C_PLATE_HEEL],
+        &mut entered[C_PLATE_HEEL],
         dt,
         &mut f,
     );
@@ -1219,6 +1266,7 @@ fn accelerations_at<T: Lane>(
         &s.foot_law,
         s.feet_on,
         &mut slip[C_PLATE_BALL],
+        &mut entered[C_PLATE_BALL],
         dt,
         &mut f,
     );
@@ -1235,6 +1283,7 @@ fn accelerations_at<T: Lane>(
         &s.foot_law,
         s.feet_on,
         &mut slip[C_PLATE_EDGE_SOLE],
+        &mut entered[C_PLATE_EDGE_SOLE],
         dt,
         &mut f,
     );

@@ -141,6 +141,10 @@ pub const BELT_UNLOADING_DAMPING: f64 = 1.0e4;
 /// A penalty contact engages only this deep; deeper means the point is on the
 /// far side of a thin surface (e.g. a foot that has left the plate).
 pub const MAX_PENETRATION_M: f64 = 0.08;
+/// How deep a chair surface or edge contact may be, beyond what one step of
+/// approach gives, at the step it engages, m (`dynamics::entered_depth`):
+/// slack for the surface's own motion within the step.
+pub const ENTRY_SLACK_M: f64 = 1.0e-3;
 /// Depth at which the seat cushion or the backrest padding is compressed
 /// through, m: past it the occupant bears on the seat pan or the backrest
 /// shell ([`SHELL_STIFFNESS`]). Without it a linear cushion spring carries at

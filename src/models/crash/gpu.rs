@@ -40,6 +40,10 @@ pub const TRACKER_WORDS: usize = 56;
 pub struct CrashProgress {
     pub state: CrashState<f32>,
     pub injury: HeadInjury<f32>,
+    /// The WGSL `Tracker` is 8-byte aligned (its points are `vec2`s): this
+    /// word puts it at the same offset after a state and head-injury record
+    /// of an odd number of words.
+    pub pad: u32,
     pub tracker: [u32; TRACKER_WORDS],
     pub run: Run,
 }
@@ -296,6 +300,7 @@ pub const CRASH_GEOMETRY: ShaderFile = shader_file!(
             BELT_DAMPING,
             BELT_UNLOADING_DAMPING,
             MAX_PENETRATION_M,
+            ENTRY_SLACK_M,
             CUSHION_BOTTOM_M,
             SHELL_STIFFNESS,
             SHELL_DAMPING,

@@ -60,7 +60,7 @@ output_registry! {
         "Maximum forward slide of the hip joint along the seat, relative to the wheelchair."
         => Headline::quantiles(3);
     torso_flexion_max_deg: OutputKind::Real, "deg",
-        "Maximum forward rotation of the torso in space from its initial angle.";
+        "Maximum forward rotation of the torso in space from its initial angle: not a joint angle (the lumbar joint is checked against its range: status joint_limit), so above 180 deg the occupant went head over heels.";
     wheelchair_travel_m: OutputKind::Real, "m",
         "Maximum forward displacement of the wheelchair centre of gravity in the vehicle frame."
         => Headline::quantiles(4);
