@@ -833,8 +833,14 @@ fn accelerations_at(trig: Trig) -> StepReport {
         let i = N_OBSTACLE_SPHERES + j;
         let probe = face_probe(fr, TORSO, face, corners[j], s.obstacle_on);
         // Deeper than the obstacle law can reach: the corner is beyond the body.
-        let depth = select(probe.depth, -1.0, probe.depth > MAX_EDGE_DEFLECTION_M);
         let rate = dot2(probe.point.v, probe.normal);
+        // From the face's front only (Rust twin).
+        let depth = entered_depth(
+            select(probe.depth, -1.0, probe.depth > MAX_EDGE_DEFLECTION_M),
+            rate,
+            MAX_EDGE_DEFLECTION_M,
+            C_OBSTACLE_EDGES + j,
+        );
         let nf = obstacle_contact(
             depth,
             rate,

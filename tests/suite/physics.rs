@@ -440,6 +440,30 @@ fn a_body_part_that_reaches_the_padding_from_behind_meets_nothing() {
     assert!(out.hic15 < 1000.0, "HIC15 {}", out.hic15);
 }
 
+#[test]
+fn a_table_edge_that_reaches_the_torso_across_its_end_meets_nothing() {
+    use chairsim::models::crash::outcome::STATUS_OK;
+    // Issue 11: rail-reference scenario 2453 (seed 42), an unbraked chair
+    // that goes over backwards. At 0.543 s the table's edge reached the
+    // torso's front face across its end, already deep, and the obstacle law
+    // stored 3.9 kJ in one step, which became motion: status energy_gain
+    // once the audit came (ok before it). The edge contacts now engage from
+    // the face's front only; the spheres meet a corner beyond the face.
+    let o = [
+        ("mu_seat", 0.416269332671993),
+        ("mu_footrest", 0.38068613748221225),
+        ("mu_wheel_floor", 0.7070754519257754),
+        ("footrest_angle_deg", 19.22760679611882),
+        ("recline_deg", 0.017395179813014527),
+        ("tilt_deg", 19.72120706133163),
+        ("occupant_mass_kg", 52.728611575351366),
+        ("obstacle_distance_m", 0.2607976180086377),
+        ("rear_brakes", 0.0),
+    ];
+    let out = outcome(&[&o[..], &RAIL_REFERENCE_FIXED[..]].concat());
+    assert_eq!(out.status, STATUS_OK as f64, "{out:?}");
+}
+
 fn outcome(o: &[(&str, f64)]) -> CrashOutcome<f64> {
     simulate(&params(o), &Tables::default())
 }

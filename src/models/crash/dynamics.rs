@@ -1382,6 +1382,19 @@ fn accelerations_at<T: Lane>(
             );
             // The corner is fixed: the closing rate is the body's.
             let rate = probe.point.v.dot(probe.normal);
+            // From the face's front only, like the padded contacts: a
+            // corner that reaches the torso's face across its end (past
+            // the shoulders or below the abdomen) is beyond the body there,
+            // where the spheres meet it. It met the whole depth's force at
+            // once: 3.9 kJ in one step in rail-reference scenario 2453.
+            let max_depth = T::of(MAX_EDGE_DEFLECTION_M);
+            let depth = entered_depth(
+                depth,
+                rate,
+                max_depth,
+                dt,
+                &mut entered[C_OBSTACLE_EDGES + j],
+            );
             let (nf, ft) = obstacle_contact(
                 depth,
                 rate,
