@@ -1742,26 +1742,13 @@ pub fn mechanical_energy<T: Lane>(
     st: &CrashState<T>,
     tables: &Tables<T::Scalar>,
 ) -> T {
-    let half = T::of(0.5);
     let mut probe = *st;
     let rep = accelerations(s, &mut probe, tables);
     let (b, _) = body_load(s, st.time_s, tables);
     let fr = OccFrame::new(s, &st.occ_q, &st.occ_v, Trig::of(st).occ);
-    let m = occupant_inertia(s, &segment_cgs(s, &fr));
-    let v = &st.occ_v;
-    let mut kinetic = T::zero();
-    for i in 0..6 {
-        for j in 0..6 {
-            kinetic = kinetic + half * v[i] * m[i][j] * v[j];
-        }
-    }
-    let cv = &st.chair_v;
-    kinetic = kinetic
-        + half * s.chair_mass * (cv[0] * cv[0] + cv[1] * cv[1])
-        + half * s.chair_inertia * cv[2] * cv[2];
     let mut potential = -(s.chair_mass * b.dot(v2(st.chair_q[0], st.chair_q[1])));
     for seg in 0..4 {
         potential = potential - s.seg_mass[seg] * b.dot(fr.point(seg, s.cg[seg]).p);
     }
-    kinetic + potential + rep.elastic_j
+    rep.kinetic_j + potential + rep.elastic_j
 }
