@@ -22,6 +22,7 @@ struct RideReport {
     deflection: Wheels,
     load: Wheels,
     cushion_n: f32,
+    stop_n: Wheels,
     traction_n: f32,
     signals: Channels,
     seat_az: f32,
@@ -96,7 +97,15 @@ fn forces(i: u32, rep: ptr<function, RideReport>) -> Row {
         (*rep).deflection[w] = defl;
         (*rep).load[w] = load;
     }
-    // The drive's speed loop, traction-limited, at the rear contacts.
+    // The suspensions' end stops (zero without suspension).
+    for (var w = 0u; w < N_WHEELS; w++) {
+        let wh = &s.wheels[w];
+        let sw = q[Q_SUSPENSION + w];
+        let stop = s.bump_stop_k * (max(-wh.rebound_m - sw, 0.0) - max(sw - wh.bump_m, 0.0));
+        f[Q_SUSPENSION + w] = f[Q_SUSPENSION + w] + stop;
+        (*rep).stop_n[w] = stop;
+    }
+    // The drive's speed loop, traction-limited, at the drive contacts.
     let cap = s.traction_mu * ((*rep).load[0] + (*rep).load[1]);
     let traction = min(max(-s.drive_gain * v[Q_X], -cap), cap);
     for (var k = 0u; k < N_DOF; k++) {

@@ -101,6 +101,9 @@ fn state_status() -> u32 {
     for (var j = 0u; j < 3u; j++) {
         bounded = bounded && abs(st.q[relative[j]]) < 0.2;
     }
+    for (var w = 0u; w < N_WHEELS; w++) {
+        bounded = bounded && abs(st.q[Q_SUSPENSION + w]) < 0.2;
+    }
     if !finite {
         return STATUS_NONFINITE;
     } else if !bounded {

@@ -5,9 +5,9 @@
 // `GpuWheel`, `GpuPolyline` and `chairsim::ride::setup::PointJ<f32>`
 // (checked by tests/suite/ride_gpu.rs); the host-only fields of RideSetup (mass,
 // free, gz, filter_rate_hz, road_length, total_mass, cg, bodies,
-// Wheel::static_load) are left out.
+// unsprung_mass, drive_front, Wheel::static_load) are left out.
 
-const N_DOF: u32 = 11u;
+const N_DOF: u32 = 15u;
 const Q_Z: u32 = 0u;
 const Q_PITCH: u32 = 1u;
 const Q_ROLL: u32 = 2u;
@@ -19,8 +19,10 @@ const Q_NECK: u32 = 7u;
 const Q_HEAD_PITCH: u32 = 8u;
 const Q_HEAD_ROLL: u32 = 9u;
 const Q_X: u32 = 10u;
+// Wheel w's suspension coordinate is Q_SUSPENSION + w.
+const Q_SUSPENSION: u32 = 11u;
 
-// Wheels: rear left, rear right, castor left, castor right.
+// Wheels: drive left, drive right, castor left, castor right.
 const N_WHEELS: u32 = 4u;
 // Weighted channels: chest x, y, z, head x, y, z.
 const N_CHANNELS: u32 = 6u;
@@ -50,6 +52,8 @@ struct Wheel {
     track: u32,
     jx: Row,
     jz: Row,
+    bump_m: f32,
+    rebound_m: f32,
 }
 
 // Everything the step needs, derived once per scenario on the host.
@@ -67,6 +71,7 @@ struct RideSetup {
     cushion_k: f32,
     cushion_c: f32,
     wheels: array<Wheel, N_WHEELS>,
+    bump_stop_k: f32,
     drive_gain: f32,
     traction_mu: f32,
     drive_row: Row,

@@ -673,8 +673,8 @@ const RIDE_PLOT_PANELS: &[(&str, &[&str])] = &[
     (
         "road under the wheels, wheel-radius filtered (m)",
         &[
-            "effective_rl_m",
-            "effective_rr_m",
+            "effective_dl_m",
+            "effective_dr_m",
             "effective_cl_m",
             "effective_cr_m",
             "frame_z_m",
@@ -710,8 +710,8 @@ const RIDE_PLOT_PANELS: &[(&str, &[&str])] = &[
     (
         "wheel load (N)",
         &[
-            "load_rl_n",
-            "load_rr_n",
+            "load_dl_n",
+            "load_dr_n",
             "load_cl_n",
             "load_cr_n",
             "cushion_n",

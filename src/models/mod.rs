@@ -663,7 +663,28 @@ impl Model for Ride {
         params_command: "chairsim params --model ride",
         check_value: <Ride as Model>::check_value,
         removed_outputs: &[],
-        removed_params: &[],
+        removed_params: &[
+            (
+                "rear_wheel_radius_m",
+                "renamed `drive_wheel_radius_m`: the drive wheels can be at the front since issue 13 (`drive_position`), so the wheel parameters are named by role",
+            ),
+            (
+                "rear_track_m",
+                "renamed `drive_track_m`: the drive wheels can be at the front since issue 13 (`drive_position`), so the wheel parameters are named by role",
+            ),
+            (
+                "rear_tyre_stiffness_n_per_m",
+                "renamed `drive_tyre_stiffness_n_per_m`: the drive wheels can be at the front since issue 13 (`drive_position`), so the wheel parameters are named by role",
+            ),
+            (
+                "rear_tyre_damping_ns_per_m",
+                "renamed `drive_tyre_damping_ns_per_m`: the drive wheels can be at the front since issue 13 (`drive_position`), so the wheel parameters are named by role",
+            ),
+            (
+                "rear_tyre_contact_length_m",
+                "renamed `drive_tyre_contact_length_m`: the drive wheels can be at the front since issue 13 (`drive_position`), so the wheel parameters are named by role",
+            ),
+        ],
     };
 
     type Params<T: Real> = RideParams<T>;

@@ -31,7 +31,7 @@ seed = 11
 [fixed]
 profile = "ditch"
 ditch_run_in_m = 0.3
-ditch_run_out_m = 0.3
+ditch_run_out_m = 1.0
 
 [vary]
 speed_mps = {{ dist = "uniform", min = 0.3, max = 0.7 }}
@@ -229,8 +229,8 @@ fn cli_runs_simulates_and_ranks_ride_studies() {
 }
 
 /// A Saltelli design of the ride model: the ranking has every factor for
-/// each default rank output, and on this road speed and ditch width (how
-/// far the wheels drop) decide head a_v, far ahead of the cushion.
+/// each default rank output, and on this road the ditch width (how far the
+/// wheels drop) decides head a_v, far ahead of speed and the cushion.
 #[test]
 fn saltelli_ride_studies_rank_by_head_av() {
     let sb = Sandbox::new();
@@ -269,13 +269,17 @@ fn saltelli_ride_studies_rank_by_head_av() {
             "{ranking}"
         );
     }
-    let (speed, width, cushion) = (
+    // How far the wheels drop (the width) decides, then which side the
+    // ditch is on; speed and the cushion follow far behind (the sprung
+    // front-drive chair softens the impacts' growth with speed).
+    let (speed, width, cushion, side) = (
         st("speed_mps"),
         st("ditch_width_m"),
         st("cushion_stiffness_n_per_m"),
+        st("obstacle_side"),
     );
-    assert!(speed > 0.1 && width > 0.1, "{ranking}");
-    assert!(cushion < speed.min(width) / 2.0, "{ranking}");
+    assert!(width > 0.3 && side > 0.1 && width > 2.0 * side, "{ranking}");
+    assert!(speed > 0.0 && speed.max(cushion) < width / 5.0, "{ranking}");
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(d.join("rk/summary.json")).unwrap()).unwrap();
     assert_eq!(summary["model"], "ride");
@@ -303,13 +307,37 @@ fn pavement_studies_are_valid() {
         for n in [
             "speed_mps",
             obstacle,
-            "rear_tyre_stiffness_n_per_m",
+            "drive_tyre_stiffness_n_per_m",
             "castor_tyre_stiffness_n_per_m",
             "cushion_stiffness_n_per_m",
+            "drive_suspension_hz",
+            "drive_suspension_damping_ratio",
             "occupant_mass_kg",
             "seat_x_m",
         ] {
             assert!(names.contains(&n), "{file} varies {n}");
+        }
+        // At its medians every study is the ride model's reference chair,
+        // Luo et al.'s (docs/ride.md §8.6): the defaults, to round-off.
+        let p = study.nominal::<Ride>();
+        let d = ride::RideParams::<f64>::defaults();
+        for spec in ride::RIDE_PARAMS {
+            if [
+                "profile",
+                "obstacle_side",
+                "step_length_m",
+                "step_back_height_m",
+            ]
+            .contains(&spec.name)
+            {
+                continue;
+            }
+            let (a, b) = (p.get(spec.name).unwrap(), d.get(spec.name).unwrap());
+            assert!(
+                (a - b).abs() <= 1e-9 * b.abs().max(1.0),
+                "{file}: {}",
+                spec.name
+            );
         }
         let p = study.nominal::<Ride>();
         assert!((p.speed_mps - 0.28).abs() < 1e-9, "{file}");
@@ -317,7 +345,8 @@ fn pavement_studies_are_valid() {
             (p.get(obstacle).unwrap() - nominal_m).abs() < 1e-9,
             "{file}"
         );
-        assert!((p.occupant_mass_kg - 59.555).abs() < 1e-9, "{file}");
+        // Luo et al. §4.1's 65 kg occupant.
+        assert!((p.occupant_mass_kg - 65.0).abs() < 1e-9, "{file}");
     }
 }
 
@@ -448,7 +477,7 @@ fn comfort_total_and_limits_agree_with_the_ride_outputs() {
     // Moving the occupant forward lowers the forward-tip limit.
     let out = sb
         .cmd()
-        .args(["comfort", "limits", "--set", "seat_x_m=0.25"])
+        .args(["comfort", "limits", "--set", "seat_x_m=0.55"])
         .output()
         .unwrap();
     let w: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();

@@ -8,10 +8,12 @@ use chairsim::comfort::iso2631::comfort_class;
 use chairsim::comfort::{Annoyance, Weighting, WeightingFilter};
 use chairsim::models::ride::dynamics::{RideState, mechanical_energy, step};
 use chairsim::models::ride::filter::StreamingWeighting;
-use chairsim::models::ride::outcome::{STATUS_NO_PROFILE, STATUS_OK, comfort_code};
+use chairsim::models::ride::outcome::{
+    STATUS_NO_PROFILE, STATUS_OK, STATUS_UNSTABLE, comfort_code,
+};
 use chairsim::models::ride::params::{
-    PROFILE_COMBINED, PROFILE_DITCH, PROFILE_FILE, PROFILE_FLAT, PROFILE_STEP, SIDE_LEFT,
-    SIDE_RIGHT,
+    DRIVE_FRONT, DRIVE_REAR, PROFILE_COMBINED, PROFILE_DITCH, PROFILE_FILE, PROFILE_FLAT,
+    PROFILE_STEP, SIDE_LEFT, SIDE_RIGHT, SUSPENSION_NONE,
 };
 use chairsim::models::ride::profile::{builtin_track, envelope};
 use chairsim::models::ride::setup::*;
@@ -30,6 +32,12 @@ fn with_profile(profile: u32) -> RideParams<f64> {
 fn flat(duration_s: f64) -> RideParams<f64> {
     let mut p = with_profile(PROFILE_FLAT);
     p.duration_s = duration_s;
+    p
+}
+
+/// `p` with its wheels on a rigid frame (`suspension = "none"`).
+fn rigid(mut p: RideParams<f64>) -> RideParams<f64> {
+    p.suspension = SUSPENSION_NONE as f64;
     p
 }
 
@@ -63,7 +71,7 @@ fn integrate(
 
 #[test]
 fn static_equilibrium_on_flat_ground_nothing_moves_and_deflections_are_weight_over_stiffness() {
-    let p = flat(2.0);
+    let p = rigid(flat(2.0));
     let s = RideSetup::new(&p, &none());
     assert_eq!(s.invalid, None);
     let q0 = s.q0;
@@ -103,18 +111,23 @@ fn static_equilibrium_on_flat_ground_nothing_moves_and_deflections_are_weight_ov
     let total: f64 = loads.iter().sum();
     assert!((total / weight - 1.0).abs() < 1e-12, "{total} vs {weight}");
     // Left and right share equally; the front/rear split is the rigid
-    // statics of the combined CG, up to the second-order shift of the masses
-    // with the static pitch and the tyre-preload geometric term (0.3 %).
+    // statics of the combined CG, up to the shift of the masses with the
+    // static pitch θ₀ (the CG, h above the ground, moves h θ₀ fore-aft;
+    // the tyre-preload geometric term is of the same order): bounded by
+    // 2 h |θ₀| / L of the weight.
     assert!((loads[0] - loads[1]).abs() < 1e-9 && (loads[2] - loads[3]).abs() < 1e-9);
-    let rear = weight * (p.wheelbase_m - s.cg[0]) / p.wheelbase_m;
+    // (The drive wheels, 0 and 1, are the front ones by default.)
+    assert_eq!(p.drive_position, DRIVE_FRONT as f64);
+    let front = weight * s.cg[0] / p.wheelbase_m;
+    let shift = 2.0 * s.cg[2] * q0[Q_PITCH].abs() / p.wheelbase_m;
     assert!(
-        ((loads[0] + loads[1]) / rear - 1.0).abs() < 5e-3,
-        "{loads:?} vs {rear}"
+        ((loads[0] + loads[1] - front) / weight).abs() < shift,
+        "{loads:?} vs {front}, bound {shift}"
     );
     // The trace reports the same loads.
     let (_, rows) = simulate_traced(&p, &none(), 100);
     let col = |n: &str| RIDE_TRACE_COLUMNS.iter().position(|c| *c == n).unwrap();
-    for (w, name) in ["load_rl_n", "load_rr_n", "load_cl_n", "load_cr_n"]
+    for (w, name) in ["load_dl_n", "load_dr_n", "load_cl_n", "load_cr_n"]
         .iter()
         .enumerate()
     {
@@ -132,20 +145,36 @@ fn static_equilibrium_on_flat_ground_nothing_moves_and_deflections_are_weight_ov
     assert!(
         (-q0[Q_NECK] * p.neck_axial_stiffness_n_per_m / (m(BODY_HEAD) * g) - 1.0).abs() < 1e-12
     );
-    // The postural preload keeps the joints near the seated posture.
-    assert!(q0[Q_CHEST_PITCH].abs() < 0.01 && q0[Q_HEAD_PITCH].abs() < 0.01);
-    assert_eq!(q0[Q_ROLL], 0.0);
+    // The postural preload makes the joints neutral in the seated posture;
+    // what the trunk leans is the frame's static pitch θ₀ amplified by the
+    // inverted pendulum on the lumbar joint: k θ_c = G (θ₀ + θ_c), G = g Σ m
+    // (z − z_lumbar) over chest and head, θ_c = G θ₀ / (k − G) (the head's
+    // own lean on the neck adds a little).
+    let lumbar_z = p.seat_height_m + LUMBAR_JOINT[1];
+    let pendulum: f64 = [BODY_CHEST, BODY_HEAD]
+        .iter()
+        .map(|&b| g * m(b) * (s.bodies[b].cg[2] - lumbar_z))
+        .sum();
+    let k = p.lumbar_pitch_stiffness_nm_per_rad;
+    let lean = pendulum * q0[Q_PITCH] / (k - pendulum);
+    assert!(
+        (q0[Q_CHEST_PITCH] / lean - 1.0).abs() < 0.15,
+        "{} vs {lean}",
+        q0[Q_CHEST_PITCH]
+    );
+    assert!(q0[Q_HEAD_PITCH].abs() < q0[Q_CHEST_PITCH].abs());
+    assert!(q0[Q_ROLL].abs() < 1e-15);
 }
 
 // ---------------------------------------------------------- a natural mode
 
 #[test]
 fn single_wheel_bounce_frequency_is_sqrt_k_over_m() {
-    let mut p = flat(1.0);
+    let mut p = rigid(flat(1.0));
     no_damping(&mut p);
     let t = none();
     let mut s = RideSetup::new(&p, &t);
-    // Only the frame's vertical coordinate moves, on the rear-left tyre
+    // Only the frame's vertical coordinate moves, on the left drive tyre
     // alone: everything rides along, m = chair + occupant.
     s.free = [0.0; N_DOF];
     s.free[Q_Z] = 1.0;
@@ -155,7 +184,7 @@ fn single_wheel_bounce_frequency_is_sqrt_k_over_m() {
     s.finalize(&t);
     let m = p.wheelchair_mass_kg + p.occupant_mass_kg;
     assert!((s.mass[Q_Z][Q_Z] / m - 1.0).abs() < 1e-12);
-    let k = p.rear_tyre_stiffness_n_per_m;
+    let k = p.drive_tyre_stiffness_n_per_m;
     assert!((s.q0[Q_Z] + m * 9.806_65 / k).abs() < 1e-12, "sag W/k");
 
     let mut st = RideState::initial(&s);
@@ -216,14 +245,14 @@ fn wheel_radius_filter_reaches_the_closed_form_depth_of_a_rectangular_ditch() {
     // under a single-cam castor is the closed-form depth.
     let mut p = with_profile(PROFILE_DITCH);
     p.castor_tyre_contact_length_m = 0.0;
-    p.rear_tyre_contact_length_m = 0.0;
+    p.drive_tyre_contact_length_m = 0.0;
     let (_, rows) = simulate_traced(&p, &none(), 1);
     let col = |n: &str| RIDE_TRACE_COLUMNS.iter().position(|c| *c == n).unwrap();
     let low = |name: &str| rows.iter().map(|r| r[col(name)]).fold(0.0, f64::min);
-    let (r_c, r_r) = (p.castor_radius_m, p.rear_wheel_radius_m);
+    let (r_c, r_r) = (p.castor_radius_m, p.drive_wheel_radius_m);
     let reach = |r: f64| r - (r * r - 0.0025f64).sqrt();
     assert!((low("effective_cl_m") + reach(r_c)).abs() < 1e-4);
-    assert!((low("effective_rl_m") + reach(r_r)).abs() < 1e-4);
+    assert!((low("effective_dl_m") + reach(r_r)).abs() < 1e-4);
     assert!(
         low("ground_cl_m") == -0.05,
         "the raw profile under it is the ditch"
@@ -304,10 +333,293 @@ fn envelope_is_the_exact_dilation_of_the_profile_and_its_slope_the_derivative() 
     }
 }
 
+// ------------------------------------------------------------ suspension
+
+#[test]
+fn a_sprung_chair_stands_at_its_ride_height_with_each_spring_carrying_its_corner() {
+    let p = flat(2.0);
+    let t = none();
+    let s = RideSetup::new(&p, &t);
+    assert_eq!(s.invalid, None);
+    // Nothing moves.
+    let mut st = RideState::initial(&s);
+    let q0 = s.q0;
+    let mut drift = 0.0f64;
+    integrate(&s, &mut st, s.steps, |_, st| {
+        for (i, q) in q0.iter().enumerate() {
+            drift = drift.max((st.q[i] - q).abs() + st.v[i].abs());
+        }
+    });
+    assert!(drift < 1e-12, "{drift:e}");
+    // Each tyre carries its spring's force (preload P_w plus k_w s_w) plus
+    // its unsprung weight, the tyres together the whole weight; the
+    // preloaded springs barely move from the design ride height (the rigid
+    // statics' second-order shift). Q_const holds −P_w − m_u g on s_w.
+    let g = 9.806_65;
+    let weight = s.total_mass * g;
+    let mut total = 0.0;
+    for (w, wheel) in s.wheels.iter().enumerate() {
+        let zc: f64 = (0..N_DOF).map(|i| wheel.jz[i] * q0[i]).sum();
+        let tyre = wheel.stiffness * -zc;
+        let sw = q0[Q_SUSPENSION + w];
+        let unsprung = s.unsprung_mass[w] * g;
+        let preload = -s.q_const[Q_SUSPENSION + w] - unsprung;
+        let spring = preload + s.k_diag[Q_SUSPENSION + w] * sw;
+        assert!(
+            (tyre - spring - unsprung).abs() < 1e-9 * weight,
+            "wheel {w}: {tyre} vs {spring} + {unsprung}"
+        );
+        let corner = wheel.static_load - unsprung;
+        assert!(
+            (preload - corner).abs() < 1e-9 * weight,
+            "preload {preload} vs {corner}"
+        );
+        assert!(
+            sw.abs() < 2e-3,
+            "wheel {w} sits {sw} m from its ride height"
+        );
+        assert!(sw < wheel.bump_m && -sw < wheel.rebound_m);
+        total += tyre;
+    }
+    assert!((total / weight - 1.0).abs() < 1e-12, "{total} vs {weight}");
+    let expected = p.wheelchair_mass_kg + p.occupant_mass_kg;
+    assert!((s.total_mass / expected - 1.0).abs() < 1e-12);
+    // Without suspension the same chair has no spring coordinates at all.
+    let r = RideSetup::new(&rigid(p), &t);
+    for w in 0..N_WHEELS {
+        assert_eq!(r.free[Q_SUSPENSION + w], 0.0);
+        assert_eq!(r.wheels[w].jz[Q_SUSPENSION + w], 0.0);
+    }
+}
+
+#[test]
+fn a_trunk_too_soft_to_hold_its_posture_is_unstable_from_the_start() {
+    // The chest-pitch diagonal of the static stiffness is k − G, G = g Σ m
+    // (z − z_lumbar) over chest and head (the inverted pendulum on the
+    // lumbar joint): below G the equilibrium is a maximum of the
+    // potential, so the scenario is refused before it runs, on both
+    // engines alike (the set-up is the host's).
+    let p = flat(1.0);
+    let s = RideSetup::new(&p, &none());
+    let g = 9.806_65;
+    let lumbar_z = p.seat_height_m + LUMBAR_JOINT[1];
+    let pendulum: f64 = [BODY_CHEST, BODY_HEAD]
+        .iter()
+        .map(|&b| g * s.bodies[b].mass * (s.bodies[b].cg[2] - lumbar_z))
+        .sum();
+    for (factor, ok) in [(0.9, false), (2.0, true)] {
+        let mut q = p;
+        q.lumbar_pitch_stiffness_nm_per_rad = factor * pendulum;
+        let o = run(&q);
+        let expect = if ok { STATUS_OK } else { STATUS_UNSTABLE };
+        assert_eq!(o.status, expect as f64, "k = {factor} G");
+    }
+    // Heavier occupants raise G: the calibrated 150 N m/rad holds Luo et
+    // al.'s 65 kg and up to about 85 kg (docs/ride.md §8.9).
+    let at = |kg: f64| {
+        let mut q = p;
+        q.occupant_mass_kg = kg;
+        run(&q).status
+    };
+    assert_eq!(at(80.0), STATUS_OK as f64);
+    assert_eq!(at(95.0), STATUS_UNSTABLE as f64);
+}
+
+#[test]
+fn a_step_too_long_for_the_wheel_hop_is_refused_before_it_runs() {
+    // ω dt of the stiffest mode, an unsprung mass on its tyre, spring and
+    // end stop, must stay ≤ 1 (symplectic Euler runs away at 2).
+    let mut p = with_profile(PROFILE_DITCH);
+    p.castor_unsprung_mass_kg = 0.2;
+    p.castor_tyre_stiffness_n_per_m = 4e5;
+    p.bump_stop_stiffness_n_per_m = 1e6;
+    p.dt_ms = 1.0;
+    let s = RideSetup::new(&p, &none());
+    let k = s.wheels[2].stiffness + s.k_diag[Q_SUSPENSION + 2] + s.bump_stop_k;
+    let omega_dt = (k / 0.2f64).sqrt() * s.dt;
+    assert!(omega_dt > 1.0, "{omega_dt}");
+    let o = run(&p);
+    assert_eq!(
+        o.status,
+        chairsim::models::ride::outcome::STATUS_STEP_TOO_LONG as f64
+    );
+    // A step short enough runs, and the same chair without suspension has
+    // no wheel hop to resolve.
+    p.dt_ms = 0.9 * p.dt_ms / omega_dt;
+    assert_eq!(run(&p).status, STATUS_OK as f64);
+    p.dt_ms = 1.0;
+    assert_eq!(run(&rigid(p)).status, STATUS_OK as f64);
+}
+
+#[test]
+fn the_sprung_mass_bounces_at_the_set_suspension_frequency() {
+    // Frame heave only (pitch, roll and the occupant pinned: everything
+    // above the springs rides along), near-rigid tyres and light wheels:
+    // Σ k_w = ω² Σ m_corner = ω² × the sprung mass, so the heave frequency
+    // is the one the parameters set, whatever the load split.
+    for hz in [2.5, 4.0, 7.0] {
+        let mut p = flat(2.0);
+        no_damping(&mut p);
+        p.drive_suspension_hz = hz;
+        p.castor_suspension_hz = hz;
+        p.drive_unsprung_mass_kg = 0.1;
+        p.castor_unsprung_mass_kg = 0.1;
+        p.drive_tyre_stiffness_n_per_m = 1e7;
+        p.castor_tyre_stiffness_n_per_m = 1e7;
+        p.dt_ms = 0.02;
+        let t = none();
+        let mut s = RideSetup::new(&p, &t);
+        s.free = [0.0; N_DOF];
+        s.free[Q_Z] = 1.0;
+        for w in 0..N_WHEELS {
+            s.free[Q_SUSPENSION + w] = 1.0;
+        }
+        s.finalize(&t);
+        let mut st = RideState::initial(&s);
+        st.v[Q_Z] = 0.02; // 1 mm: inside the travel
+        let z0 = s.q0[Q_Z];
+        let (mut prev, mut crossings) = (0.0, Vec::new());
+        integrate(&s, &mut st, s.steps, |i, st| {
+            let now = st.q[Q_Z] - z0;
+            if prev < 0.0 && now >= 0.0 {
+                crossings.push((i as f64 + 1.0 - now / (now - prev)) * s.dt);
+            }
+            prev = now;
+        });
+        let n = crossings.len() - 1;
+        let f = n as f64 / (crossings[n] - crossings[0]);
+        // The tyres in series lower each corner's rate by the factor
+        // k_t/(k_w + k_t), the frequency by about half of k_w/k_t; the
+        // wheels' 0.4 kg lower it further by far less. Bound: k_w/k_t.
+        let soft = (0..N_WHEELS)
+            .map(|w| s.k_diag[Q_SUSPENSION + w])
+            .fold(0.0, f64::max)
+            / p.drive_tyre_stiffness_n_per_m;
+        assert!(
+            n >= 3 && f < hz && 1.0 - f / hz < soft,
+            "{f} Hz vs {hz} Hz (bound {soft})"
+        );
+    }
+}
+
+#[test]
+fn end_stops_act_beyond_the_set_travel_and_nowhere_else() {
+    let p = flat(1.0);
+    let t = none();
+    let s = RideSetup::new(&p, &t);
+    let k = s.bump_stop_k;
+    assert_eq!(k, p.bump_stop_stiffness_n_per_m);
+    let stop = |w: usize, sw: f64| {
+        let mut st = RideState::initial(&s);
+        st.q[Q_SUSPENSION + w] = sw;
+        let mut rep = Default::default();
+        chairsim::models::ride::dynamics::forces(&s, &st, &t, 0, &mut rep);
+        rep.stop_n[w]
+    };
+    for w in 0..N_WHEELS {
+        let (bump, rebound) = (s.wheels[w].bump_m, s.wheels[w].rebound_m);
+        let expect_bump = if w < 2 {
+            p.drive_suspension_travel_m
+        } else {
+            p.castor_suspension_travel_m
+        };
+        assert_eq!((bump, rebound), (expect_bump, p.suspension_rebound_m));
+        for sw in [-0.999 * rebound, 0.0, 0.5 * bump, 0.999 * bump] {
+            assert_eq!(stop(w, sw), 0.0, "wheel {w} at {sw}");
+        }
+        for d in [1e-4, 3e-3] {
+            assert!((stop(w, bump + d) + k * d).abs() < 1e-9 * k, "bump");
+            assert!((stop(w, -rebound - d) - k * d).abs() < 1e-9 * k, "rebound");
+        }
+    }
+    // Without suspension there are no stops.
+    let r = RideSetup::new(&rigid(p), &t);
+    assert_eq!(r.bump_stop_k, 0.0);
+}
+
+#[test]
+fn the_drive_position_moves_the_drive_and_nothing_else() {
+    let t = none();
+    for (drive, drive_x) in [(DRIVE_FRONT, 1.0), (DRIVE_REAR, 0.0)] {
+        let mut p = flat(1.0);
+        p.drive_position = drive as f64;
+        let s = RideSetup::new(&p, &t);
+        let l = p.wheelbase_m;
+        // Drive wheels (0, 1) on the front or rear axle, castors on the
+        // other; the front axle starts at the road's origin.
+        for w in 0..2 {
+            assert_eq!(s.wheels[w].radius, p.drive_wheel_radius_m);
+            assert_eq!(s.wheels[w].x0, drive_x * l - l);
+            assert_eq!(s.wheels[w + 2].radius, p.castor_radius_m);
+            assert_eq!(s.wheels[w + 2].x0, (1.0 - drive_x) * l - l);
+        }
+        assert_eq!(s.drive_front, drive == DRIVE_FRONT);
+        // The static loads are the rigid statics of the combined CG.
+        let weight = s.total_mass * 9.806_65;
+        let front = weight * s.cg[0] / l;
+        let front_pair = s.wheels[0].static_load + s.wheels[1].static_load;
+        let expect = if drive == DRIVE_FRONT {
+            front
+        } else {
+            weight - front
+        };
+        assert!((front_pair - expect).abs() < 1e-9 * weight);
+        // The drive holds its own axle's fore-aft position: the frame
+        // pitches about it, so its wheel centres do not move fore-aft with
+        // pitch and the castors' move by their height difference.
+        assert_eq!(s.wheels[0].jx[Q_PITCH], 0.0);
+        let dz = p.castor_radius_m - p.drive_wheel_radius_m;
+        assert!((s.wheels[2].jx[Q_PITCH] - dz).abs() < 1e-15);
+    }
+    // The traction of a finite drive is capped by the drive wheels' load:
+    // on a flat road, kicked backwards, it pushes with μ × their load.
+    for drive in [DRIVE_FRONT, DRIVE_REAR] {
+        let mut p = flat(0.01);
+        p.drive_position = drive as f64;
+        p.drive_time_constant_s = 0.01;
+        let s = RideSetup::new(&p, &t);
+        let mut st = RideState::initial(&s);
+        st.v[Q_X] = -1.0;
+        let mut rep = Default::default();
+        chairsim::models::ride::dynamics::forces(&s, &st, &t, 0, &mut rep);
+        let cap = p.mu_tyre_ground * (rep.load[0] + rep.load[1]);
+        assert!((rep.traction_n - cap).abs() < 1e-9 * cap, "{drive}");
+        let other = p.mu_tyre_ground * (rep.load[2] + rep.load[3]);
+        assert!(
+            (cap - other).abs() > 0.05 * cap,
+            "the axles carry different loads"
+        );
+    }
+}
+
 // ------------------------------------------------------------------ energy
 
 #[test]
 fn energy_is_conserved_without_damping_and_decays_with_it() {
+    // The rigid chair, and the sprung one kicked hard enough that its
+    // wheels hit the bump and rebound stops.
+    energy_check(rigid(flat(3.0)), 0.0);
+    let p = flat(3.0);
+    let s = RideSetup::new(&p, &none());
+    let mut st = RideState::initial(&s);
+    st.v[Q_SUSPENSION] = 10.0;
+    st.v[Q_SUSPENSION + 3] = -10.0;
+    let mut engaged = [false; 2];
+    integrate(&s, &mut st, 2000, |_, st| {
+        let (a, b) = (st.q[Q_SUSPENSION], st.q[Q_SUSPENSION + 3]);
+        engaged[0] |= a > s.wheels[0].bump_m || b > s.wheels[3].bump_m;
+        engaged[1] |= a < -s.wheels[0].rebound_m || b < -s.wheels[3].rebound_m;
+    });
+    assert_eq!(engaged, [true, true], "the kick reaches both stops");
+    // Stops of 200 kN/m on an 8 kg wheel: ω dt = 0.1 at 0.5 ms, so the
+    // bounded oscillation would be ~5 % of the kick; at 0.1 ms it is the
+    // same O(ω dt) bound as for the rigid chair's stiffest mode.
+    let mut fine = p;
+    fine.dt_ms = 0.1;
+    energy_check(fine, 10.0);
+}
+
+fn energy_check(damped: RideParams<f64>, suspension_kick_mps: f64) {
     let t = none();
     let kick = |st: &mut RideState<f64>| {
         st.v[Q_Z] = 0.02;
@@ -316,9 +628,10 @@ fn energy_is_conserved_without_damping_and_decays_with_it() {
         st.v[Q_PELVIS] = 0.02;
         st.v[Q_CHEST_PITCH] = 0.1;
         st.v[Q_HEAD_ROLL] = 0.1;
+        st.v[Q_SUSPENSION] += suspension_kick_mps;
+        st.v[Q_SUSPENSION + 3] -= suspension_kick_mps;
     };
-
-    let mut p = flat(3.0);
+    let mut p = damped;
     no_damping(&mut p);
     let s = RideSetup::new(&p, &t);
     let e_eq = mechanical_energy(&s, &RideState::initial(&s), &t, 0);
@@ -341,7 +654,7 @@ fn energy_is_conserved_without_damping_and_decays_with_it() {
     assert!(worst < 0.02 * excess, "{worst} of {excess}");
     assert!((tail / n as f64 - e0).abs() < 2e-3 * excess);
 
-    let p = flat(3.0);
+    let p = damped;
     let s = RideSetup::new(&p, &t);
     let mut st = RideState::initial(&s);
     kick(&mut st);
@@ -364,39 +677,82 @@ fn energy_is_conserved_without_damping_and_decays_with_it() {
 
 // ---------------------------------------------------------------- Luo et al.
 
+/// Luo et al. Tables 4 and 5: (road, chest a_v, head a_v), m/s².
+const LUO_TABLES_4_5: [(u32, f64, f64); 2] = [
+    (PROFILE_DITCH, 0.1891, 0.2932),
+    (PROFILE_STEP, 0.2531, 0.2975),
+];
+
 #[test]
-fn nominal_ditch_lies_in_luo_table_4_range() {
-    // Luo et al. Table 4 (ditch): chest 0.1891, head 0.2932 m/s².
-    let out = run(&with_profile(PROFILE_DITCH));
-    assert_eq!(out.status, STATUS_OK as f64);
-    for (site, a) in [("chest", out.chest_av), ("head", out.head_av)] {
-        assert!((0.19..=0.30).contains(&a), "{site} a_v {a}");
+fn nominal_runs_reproduce_luo_tables_4_and_5() {
+    // docs/ride.md §8.7: Luo et al.'s front-drive, independently sprung
+    // chair at their stated conditions (0.28 m/s, their roads, a 65 kg
+    // occupant), the unknowns calibrated inside their published ranges.
+    // Chest on both roads and head over the ditch lie within 15 % of the
+    // tables. The step head lies at +15.0 %: the model's head step/ditch
+    // ratio is 1.37 where Luo et al.'s is 1.01, so no balance of the two
+    // heads puts both inside 15 % with a margin (§8.7). It is pinned here
+    // at that edge so that a change that moves it is seen.
+    let mut head = [0.0; 2];
+    for (k, (road, chest, head_luo)) in LUO_TABLES_4_5.into_iter().enumerate() {
+        let o = run(&with_profile(road));
+        assert_eq!(o.status, STATUS_OK as f64);
+        assert_eq!(o.lift_off, 0.0, "road {road}");
+        let rel = |a: f64, b: f64| a / b - 1.0;
+        assert!(
+            rel(o.chest_av, chest).abs() < 0.15,
+            "road {road} chest {}",
+            o.chest_av
+        );
+        if road == PROFILE_DITCH {
+            assert!(
+                rel(o.head_av, head_luo).abs() < 0.15,
+                "ditch head {}",
+                o.head_av
+            );
+        } else {
+            let e = rel(o.head_av, head_luo);
+            assert!(
+                (0.14..0.16).contains(&e),
+                "step head {} ({e:+.3})",
+                o.head_av
+            );
+        }
+        // The head swings more than the chest (Luo et al. §5.2, §5.3), and
+        // the annoyance rates follow from a_v by Luo et al.'s §3.2.
+        assert!(o.head_av > o.chest_av);
+        let rate = |a: f64| 100.0 * Annoyance::LUO_2023.rate(a);
+        assert!((o.annoyance_head_pct - rate(o.head_av)).abs() < 1e-12);
+        head[k] = o.head_av;
     }
+    let ratio = head[1] / head[0];
+    assert!((1.30..1.45).contains(&ratio), "head step/ditch {ratio}");
+    // The step pitches the frame nose-up by about arctan(0.04/0.65) = 3.5°.
+    let step = run(&with_profile(PROFILE_STEP));
     assert!(
-        out.head_av > out.chest_av,
-        "the head swings more (Luo et al. §5.2)"
+        step.pitch_max_deg < -3.3 && step.pitch_max_deg > -4.2,
+        "{}",
+        step.pitch_max_deg
     );
-    assert_eq!(out.lift_off, 0.0);
 }
 
 #[test]
-fn nominal_step_lies_above_luo_table_5_by_the_documented_factor() {
-    // Luo et al. Table 5 (step): chest 0.2531, head 0.2975 m/s². The model
-    // gives about 1.5× (chest) and 2.1× (head): its step is harsher than
-    // its ditch, the seed's is not; docs/ride.md §8.7 gives the analysis.
-    // This pins the gap so that a change that moves it is noticed.
-    let out = run(&with_profile(PROFILE_STEP));
-    let ditch = run(&with_profile(PROFILE_DITCH));
-    assert_eq!(out.status, STATUS_OK as f64);
-    assert!((0.30..=0.45).contains(&out.chest_av), "{}", out.chest_av);
-    assert!((0.50..=0.75).contains(&out.head_av), "{}", out.head_av);
-    assert!(out.chest_av > ditch.chest_av && out.head_av > ditch.head_av);
-    // It climbs 40 mm over a 0.55 m wheelbase: about 4.2° nose-up.
+fn the_unsprung_rear_drive_chair_is_the_harsher_one_on_the_step() {
+    // The configuration the ride model had before issue 13 (rear drive,
+    // castors leading, no suspension) with the same calibrated occupant:
+    // the step is harsher than with Luo et al.'s front-drive sprung chair,
+    // and its head a_v is far outside Table 5 — the gap issue 13 closed.
+    let mut p = rigid(with_profile(PROFILE_STEP));
+    p.drive_position = DRIVE_REAR as f64;
+    let old = run(&p);
+    let new = run(&with_profile(PROFILE_STEP));
     assert!(
-        out.pitch_max_deg < -3.8 && out.pitch_max_deg > -5.5,
-        "{}",
-        out.pitch_max_deg
+        old.head_av > 1.2 * new.head_av,
+        "{} vs {}",
+        old.head_av,
+        new.head_av
     );
+    assert!(old.head_av / 0.2975 - 1.0 > 0.4, "{}", old.head_av);
 }
 
 // ------------------------------------------------------------- monotonicity
@@ -514,9 +870,11 @@ fn streaming_weighting_matches_the_record_filter() {
 
 #[test]
 fn a_one_sided_obstacle_rolls_the_chair_and_a_full_width_one_does_not() {
+    // Full width: no roll, to round-off (the elimination that solves the
+    // equilibrium visits the left wheels before the right ones).
     let both = run(&with_profile(PROFILE_STEP));
-    assert_eq!(both.roll_max_deg, 0.0);
-    assert_eq!(both.chest_awy, 0.0);
+    assert!(both.roll_max_deg.abs() < 1e-12, "{}", both.roll_max_deg);
+    assert!(both.chest_awy < 1e-12 && both.head_awy < 1e-12);
     let side = |s: u32| {
         let mut p = with_profile(PROFILE_STEP);
         p.obstacle_side = s as f64;
@@ -568,10 +926,15 @@ fn a_raised_level_road_is_rest_and_the_drive_option_slows_at_the_step() {
     p.duration_s = 2.0;
     let o = simulate(&p, &tables);
     assert_eq!(o.status, STATUS_OK as f64);
-    assert!(o.head_av < 1e-10 && o.pitch_max_deg.abs() < 0.2);
+    // The pitch is the static one the chair has on any level road.
+    let level = run(&flat(2.0));
+    assert!(o.head_av < 1e-10, "{}", o.head_av);
+    assert!((o.pitch_max_deg - level.pitch_max_deg).abs() < 1e-9);
 
-    // A finite-bandwidth drive lets the chair slow where the castors climb.
-    let mut p = with_profile(PROFILE_STEP);
+    // A finite-bandwidth drive lets the chair slow where the castors climb
+    // (the rear-drive chair, pushing its castors up the step).
+    let mut p = rigid(with_profile(PROFILE_STEP));
+    p.drive_position = DRIVE_REAR as f64;
     p.drive_time_constant_s = 0.3;
     let (o, rows) = simulate_traced(&p, &none(), 10);
     assert_eq!(o.status, STATUS_OK as f64);
@@ -635,6 +998,55 @@ fn outputs_are_consistent_with_the_comfort_module() {
     }
 }
 
+#[test]
+fn slip_limits_follow_the_drive_wheels_where_they_are() {
+    // docs/ride.md §5.3–§5.4, from the balances themselves: facing uphill
+    // (θ = β) or downhill, the normal loads from the moments about each
+    // contact, the driven pair's adhesion μ against the castors' rolling
+    // resistance f; descending, the drive wheels held and the castors
+    // rolling. Each scenario's limits must zero its own balance.
+    let deg = std::f64::consts::PI / 180.0;
+    let mut up = Vec::new();
+    for drive in [DRIVE_FRONT, DRIVE_REAR] {
+        let mut p = with_profile(PROFILE_DITCH);
+        p.drive_position = drive as f64;
+        let o = run(&p);
+        let s = RideSetup::new(&p, &none());
+        let (a, h, l) = (s.cg[0], s.cg[2], p.wheelbase_m);
+        let (mu, f) = (p.mu_tyre_ground, p.rolling_resistance);
+        let b = o.slip_angle_up_deg * deg;
+        let rear = ((l - a) * b.cos() + h * b.sin()) / l;
+        let front = (a * b.cos() - h * b.sin()) / l;
+        let (driven, free) = if drive == DRIVE_FRONT {
+            (front, rear)
+        } else {
+            (rear, front)
+        };
+        if o.slip_angle_up_deg < 89.9 {
+            assert!(
+                (mu * driven - f * free - b.sin()).abs() < 1e-9,
+                "{drive} up"
+            );
+        }
+        let b = o.slip_angle_down_deg * deg;
+        let front = (a * b.cos() + h * b.sin()) / l;
+        let rear = ((l - a) * b.cos() - h * b.sin()) / l;
+        let (held, rolling) = if drive == DRIVE_FRONT {
+            (front, rear)
+        } else {
+            (rear, front)
+        };
+        assert!(
+            (mu * held + f * rolling - b.sin()).abs() < 1e-9,
+            "{drive} down"
+        );
+        up.push(o.slip_angle_up_deg);
+    }
+    // A front drive unloads its driven wheels climbing; a rear drive loads
+    // them: the same chair's limits differ.
+    assert!(up[0] < up[1] - 1.0, "{up:?}");
+}
+
 /// The nominal figures and a one-at-a-time sensitivity, for docs/ride.md
 /// §8.7: `cargo test --release --test suite -- --ignored --nocapture
 /// ride::report`.
@@ -696,20 +1108,31 @@ fn report() {
 #[allow(clippy::needless_range_loop)]
 fn modes(p: &RideParams<f64>) -> Vec<f64> {
     let s = RideSetup::new(p, &none());
-    let n = N_DOF - 1; // the lag x (last) has no stiffness
-    let mut k = s.kg;
+    // The free coordinates but the lag x, which has no stiffness.
+    let keep: Vec<usize> = (0..N_DOF)
+        .filter(|&i| i != Q_X && s.free[i] != 0.0)
+        .collect();
+    let n = keep.len();
+    let mut kf = s.kg;
     for i in 0..N_DOF {
-        k[i][i] += s.k_diag[i];
+        kf[i][i] += s.k_diag[i];
     }
-    k[Q_PELVIS][Q_PELVIS] += s.cushion_k;
+    kf[Q_PELVIS][Q_PELVIS] += s.cushion_k;
     for w in &s.wheels {
         for i in 0..N_DOF {
             for j in 0..N_DOF {
-                k[i][j] += w.stiffness * w.jz[i] * w.jz[j];
+                kf[i][j] += w.stiffness * w.jz[i] * w.jz[j];
             }
         }
     }
-    let m = s.mass;
+    let k: Vec<Vec<f64>> = keep
+        .iter()
+        .map(|&i| keep.iter().map(|&j| kf[i][j]).collect())
+        .collect();
+    let m: Vec<Vec<f64>> = keep
+        .iter()
+        .map(|&i| keep.iter().map(|&j| s.mass[i][j]).collect())
+        .collect();
     let mut l = vec![vec![0.0; n]; n];
     for i in 0..n {
         for j in 0..=i {

@@ -78,7 +78,8 @@ fn the_setup_mirrors_ride_setup_field_for_field() {
     let module = ride_module();
     let rust = fields!(GpuRideSetup;
         dt, steps, decimation, speed, gravity, mass_inv, kg, q_const, k_diag, c_diag,
-        cushion_k, cushion_c, wheels, drive_gain, traction_mu, drive_row, chest, head, seat,
+        cushion_k, cushion_c, wheels, bump_stop_k, drive_gain, traction_mu, drive_row, chest,
+        head, seat,
         chest_pitch, chest_roll, head_pitch, head_roll, strapdown, filters, left, right,
         from_file, q0, invalid,
     );
@@ -97,6 +98,8 @@ fn the_setup_mirrors_ride_setup_field_for_field() {
         "total_mass",
         "cg",
         "bodies",
+        "unsprung_mass",
+        "drive_front",
     ];
     let full: Vec<String> = debug_field_names(&format!("{s:?}"))
         .into_iter()
@@ -104,7 +107,9 @@ fn the_setup_mirrors_ride_setup_field_for_field() {
         .collect();
     assert_eq!(full, names(&rust));
 
-    let wheel = fields!(GpuWheel; radius, stiffness, damping, half_contact, x0, track, jx, jz);
+    let wheel = fields!(GpuWheel;
+        radius, stiffness, damping, half_contact, x0, track, jx, jz, bump_m, rebound_m,
+    );
     check_struct(&module, "Wheel", &wheel, size_of::<GpuWheel>());
     assert_eq!(
         debug_field_names(&format!("{:?}", g.wheels[0])),
@@ -275,19 +280,30 @@ fn typical_scenarios(n: u64) -> Vec<RideParams<f64>> {
                 };
                 assert!(p.set(spec.name, v), "{}", spec.name);
             }
+            // Chairs that can stand: the seat and the frame's CG between the
+            // axles, and unsprung masses a chair of that mass can carry
+            // (independent uniform draws over the typical ranges would put
+            // a quarter of them outside, `unstable` before they start).
+            let l = p.wheelbase_m;
+            p.seat_x_m = l * (0.05 + 0.4 * u());
+            p.wheelchair_cg_x_m = l * (0.2 + 0.5 * u());
+            let unsprung = 2.0 * (p.drive_unsprung_mass_kg + p.castor_unsprung_mass_kg);
+            let scale = (0.5 * p.wheelchair_mass_kg / unsprung).min(1.0);
+            p.drive_unsprung_mass_kg *= scale;
+            p.castor_unsprung_mass_kg *= scale;
             let v = p.speed_mps;
             let mut time = |lo: f64, hi: f64| v * (lo + (hi - lo) * u());
             p.duration_s = 0.0;
             p.ditch_run_in_m = time(0.2, 0.8).max(0.2);
             p.step_run_in_m = time(0.2, 0.8).max(0.2);
             p.step_length_m = time(0.2, 0.8).max(0.05);
-            let clear = p.wheelbase_m + p.rear_wheel_radius_m;
+            let clear = p.wheelbase_m + p.drive_wheel_radius_m;
             p.ditch_run_out_m = clear + time(0.1, 0.3);
             p.step_run_out_m = clear + time(0.1, 0.3);
             match i % 4 {
                 1 => p.drive_time_constant_s = 0.0,
                 2 => {
-                    p.rear_tyre_contact_length_m = 0.0;
+                    p.drive_tyre_contact_length_m = 0.0;
                     p.castor_tyre_contact_length_m = 0.0;
                 }
                 _ => {}
@@ -378,7 +394,7 @@ fn the_device_agrees_with_the_cpu_engine_over_the_typical_ranges() {
     print_table("typical ranges", &rows);
 
     // The sample is mostly healthy runs (else it would test little).
-    let mut statuses = [0usize; 4];
+    let mut statuses = [0usize; outcome::RIDE_STATUSES.len()];
     for o in &cpu {
         statuses[o.status as usize] += 1;
     }
@@ -407,8 +423,30 @@ fn the_device_agrees_with_the_cpu_engine_over_the_typical_ranges() {
         })
         .count();
     let frac = all_within as f64 / n as f64;
+    let outside: Vec<&str> = (0..cpu.len())
+        .filter(|&k| {
+            let (x, y) = (cpu[k].values(), gpu[k].values());
+            !reals.iter().all(|&j| agrees(j, x[j], y[j]))
+        })
+        .map(|k| {
+            let (x, y) = (cpu[k].values(), gpu[k].values());
+            let j = reals
+                .iter()
+                .copied()
+                .find(|&j| !agrees(j, x[j], y[j]))
+                .unwrap();
+            eprintln!(
+                "  scenario {k} ({}): {} {} vs {}",
+                outcome::RIDE_STATUSES[cpu[k].status as usize],
+                RIDE_OUTPUTS[j].name,
+                x[j],
+                y[j]
+            );
+            outcome::RIDE_STATUSES[cpu[k].status as usize]
+        })
+        .collect();
     eprintln!(
-        "every real output within tolerance: {all_within} of {n} ({:.2} %)",
+        "every real output within tolerance: {all_within} of {n} ({:.2} %); statuses of the rest: {outside:?}",
         100.0 * frac
     );
     assert!(frac >= 0.995, "only {:.2} % within", 100.0 * frac);

@@ -12,12 +12,16 @@
 //! * each tyre (docs/ride.md §8.2): the vertical gap δ = w(X_w) − Z_w
 //!   between the effective road w of its track — the wheel-radius envelope
 //!   ([`super::profile`]), or the mean of two tandem cams a contact length
-//!   apart — and the frame-fixed wheel centre; a radial spring–damper along
-//!   the contact normal (−w′, 1)/√(1 + w′²): radial deflection δ cos α,
-//!   rate (w′ Ẋ_w − Ż_w) cos α, `N = max(0, k δ cos α + c δ̇ cos α)` for
+//!   apart — and the wheel centre (frame-fixed, or on its suspension); a
+//!   radial spring–damper along the contact normal (−w′, 1)/√(1 + w′²):
+//!   radial deflection δ cos α, rate (w′ Ẋ_w − Ż_w) cos α, `N = max(0, k δ cos α + c δ̇ cos α)` for
 //!   δ > 0, else 0 (lift-off), `Q += N cos α (J_z − w′ J_x)`. Its fore-aft
 //!   part at an edge is what the drive must overcome: at the (speed-held)
-//!   rear axle it does no work, at the castors it pitches the frame;
+//!   drive axle it does no work, at the castors it pitches the frame;
+//! * each suspension (docs/ride.md §8.4): its spring, damper and preload
+//!   are the diagonal terms and a constant force on the relative
+//!   coordinate s_w; the end stops add `−k_stop (s_w − bump)` beyond the
+//!   bump travel and `k_stop (−rebound − s_w)` beyond the rebound travel;
 //! * the drive's speed loop on the lag x (pinned for an ideal drive).
 //!
 //! Semi-implicit (symplectic) Euler: v ← v + M⁻¹Q dt, q ← q + v dt. The
@@ -32,7 +36,7 @@
 
 use super::RideTables;
 use super::filter::FILTER_STATE;
-use super::setup::{N_CHANNELS, N_DOF, N_WHEELS, Q_PELVIS, Q_X, RideSetup};
+use super::setup::{N_CHANNELS, N_DOF, N_WHEELS, Q_PELVIS, Q_SUSPENSION, Q_X, RideSetup};
 use crate::num::real::Real;
 
 /// The integrated state of one scenario. `#[repr(C)]`, all fields `T`.
@@ -87,7 +91,9 @@ pub struct RideReport<T> {
     pub load: [T; N_WHEELS],
     /// Cushion force on the pelvis, N.
     pub cushion_n: T,
-    /// Drive traction at the rear contacts, N (positive forward).
+    /// Force of each suspension's end stops on its wheel, N (positive up).
+    pub stop_n: [T; N_WHEELS],
+    /// Drive traction at the drive contacts, N (positive forward).
     pub traction_n: T,
     /// Chest x, y, z and head x, y, z signals (m/s², before weighting).
     pub signals: [T; N_CHANNELS],
@@ -164,7 +170,16 @@ pub fn forces<T: Real>(
         rep.deflection[w] = defl;
         rep.load[w] = load;
     }
-    // The drive's speed loop, traction-limited, at the rear contacts.
+    // The suspensions' end stops (zero without suspension: the stops sit
+    // at the pinned s_w = 0 and have no stiffness).
+    for w in 0..N_WHEELS {
+        let wh = &s.wheels[w];
+        let sw = q[Q_SUSPENSION + w];
+        let stop = s.bump_stop_k * ((-wh.rebound_m - sw).max(z) - (sw - wh.bump_m).max(z));
+        f[Q_SUSPENSION + w] = f[Q_SUSPENSION + w] + stop;
+        rep.stop_n[w] = stop;
+    }
+    // The drive's speed loop, traction-limited, at the drive contacts.
     let cap = s.traction_mu * (rep.load[0] + rep.load[1]);
     let traction = (-s.drive_gain * v[Q_X]).max(-cap).min(cap);
     for k in 0..N_DOF {
@@ -245,8 +260,9 @@ pub fn weigh<T: Real>(s: &RideSetup<T>, st: &mut RideState<T>, rep: &RideReport<
 }
 
 /// Total mechanical energy, J: kinetic ½ vᵀMv, the potential of the
-/// constant forces −Q_const·q, the geometric ½ qᵀK_G q, the joint springs,
-/// and the cushion and tyre springs where in contact. Conserved without
+/// constant forces −Q_const·q, the geometric ½ qᵀK_G q, the joint and
+/// suspension springs, the suspensions' end stops where engaged, and the
+/// cushion and tyre springs where in contact. Conserved without
 /// damping on a level road (the tests check it), non-increasing with it.
 pub fn mechanical_energy<T: Real>(
     s: &RideSetup<T>,
@@ -270,6 +286,13 @@ pub fn mechanical_energy<T: Real>(
     }
     let compression = (-q[Q_PELVIS]).max(z);
     e = e + half * s.cushion_k * compression * compression;
+    for w in 0..N_WHEELS {
+        let wh = &s.wheels[w];
+        let sw = q[Q_SUSPENSION + w];
+        let bump = (sw - wh.bump_m).max(z);
+        let rebound = (-wh.rebound_m - sw).max(z);
+        e = e + half * s.bump_stop_k * (bump * bump + rebound * rebound);
+    }
     let travel = s.speed * time_of(s, i);
     for w in 0..N_WHEELS {
         let wh = &s.wheels[w];

@@ -46,6 +46,8 @@ pub struct GpuWheel {
     pub track: u32,
     pub jx: [f32; N_DOF],
     pub jz: [f32; N_DOF],
+    pub bump_m: f32,
+    pub rebound_m: f32,
 }
 
 impl GpuWheel {
@@ -62,6 +64,8 @@ impl GpuWheel {
             },
             jx: w.jx,
             jz: w.jz,
+            bump_m: w.bump_m,
+            rebound_m: w.rebound_m,
         }
     }
 }
@@ -92,7 +96,8 @@ impl GpuPolyline {
 /// Left out, being host-side only: `filter_rate_hz`, `free` (already folded
 /// into `mass_inv`), `mass` and `gz` (energy, tests), `road_length` (already
 /// in `steps`), `total_mass`, `cg`, `bodies` (the limits, computed on the
-/// host). `from_file` is 0/1 and `invalid` the status code, `STATUS_OK` for
+/// host), `unsprung_mass` and `drive_front` (set-up and limits only).
+/// `from_file` is 0/1 and `invalid` the status code, `STATUS_OK` for
 /// `None` (an invalid set-up never carries `STATUS_OK`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
@@ -110,6 +115,7 @@ pub struct GpuRideSetup {
     pub cushion_k: f32,
     pub cushion_c: f32,
     pub wheels: [GpuWheel; N_WHEELS],
+    pub bump_stop_k: f32,
     pub drive_gain: f32,
     pub traction_mu: f32,
     pub drive_row: [f32; N_DOF],
@@ -147,6 +153,7 @@ impl GpuRideSetup {
             cushion_k: s.cushion_k,
             cushion_c: s.cushion_c,
             wheels: s.wheels.map(|w| GpuWheel::new(&w)),
+            bump_stop_k: s.bump_stop_k,
             drive_gain: s.drive_gain,
             traction_mu: s.traction_mu,
             drive_row: s.drive_row,
@@ -253,15 +260,15 @@ pub struct RideProgress {
 }
 
 /// Loop iterations of one ride step outside the road envelope, every loop
-/// counted as written in the WGSL (forces 367, step 275, weighting 36,
-/// tracker 4, a health check's 20 as if every step had one, the step loop's
+/// counted as written in the WGSL (forces 563, step 435, weighting 36,
+/// tracker 4, a health check's 28 as if every step had one, the step loop's
 /// own), rounded up.
-const STEP_LOOPS_ROLLED: u64 = 720;
+const STEP_LOOPS_ROLLED: u64 = 1100;
 
 /// The same where the compiler unrolls the loops of fixed trip count (all
-/// but the wheel loop, the envelope's and the step loop), as lavapipe does:
-/// the wheel loop's 4, the step loop's 1, and a margin.
-const STEP_LOOPS_UNROLLED: u64 = 8;
+/// but the wheel loops, the envelope's and the step loop), as lavapipe does:
+/// the tyre and stop loops' 4 each, the step loop's 1, and a margin.
+const STEP_LOOPS_UNROLLED: u64 = 12;
 
 /// Envelope evaluations per step: four wheels, two tandem cams each.
 const ENVELOPES_PER_STEP: u64 = 8;
@@ -473,6 +480,7 @@ pub const RIDE_SETUP: ShaderFile =
             Q_HEAD_PITCH,
             Q_HEAD_ROLL,
             Q_X,
+            Q_SUSPENSION,
             N_WHEELS,
             N_CHANNELS,
             TRACK_LEFT,

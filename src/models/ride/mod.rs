@@ -36,7 +36,7 @@ use crate::comfort::Annoyance;
 use crate::comfort::iso2631::{HEALTH_SEATED, comfort_class, total_value};
 use crate::comfort::stability::{
     DriveAxle, PitchGeometry, RollModel, downhill_pitch_limit, downhill_slip_angle,
-    uphill_pitch_limit, uphill_slip_angle,
+    suspension_roll_stiffness, uphill_pitch_limit, uphill_slip_angle,
 };
 use crate::num::real::Real;
 use dynamics::{RideReport, RideState, mechanical_energy, step, time_of, weigh};
@@ -137,8 +137,9 @@ impl RideTables<f64> {
     }
 }
 
-/// Names of the trace columns, in order. Wheels: rear left/right (`rl`,
-/// `rr`), castor left/right (`cl`, `cr`). `ground_*` is the raw profile under
+/// Names of the trace columns, in order. Wheels: drive left/right (`dl`,
+/// `dr`; `rl`, `rr` before the drive could be at the front), castor
+/// left/right (`cl`, `cr`). `ground_*` is the raw profile under
 /// the wheel centre, `effective_*` the wheel-radius-filtered profile
 /// (envelope − radius). Frame z is the CG's vertical displacement from the
 /// unloaded geometry; pitch and roll are from level. Accelerations are the
@@ -148,21 +149,25 @@ pub const RIDE_TRACE_COLUMNS: &[&str] = &[
     "time_s",
     "position_m",
     "speed_mps",
-    "ground_rl_m",
-    "ground_rr_m",
+    "ground_dl_m",
+    "ground_dr_m",
     "ground_cl_m",
     "ground_cr_m",
-    "effective_rl_m",
-    "effective_rr_m",
+    "effective_dl_m",
+    "effective_dr_m",
     "effective_cl_m",
     "effective_cr_m",
     "frame_z_m",
     "frame_pitch_deg",
     "frame_roll_deg",
-    "load_rl_n",
-    "load_rr_n",
+    "load_dl_n",
+    "load_dr_n",
     "load_cl_n",
     "load_cr_n",
+    "suspension_dl_m",
+    "suspension_dr_m",
+    "suspension_cl_m",
+    "suspension_cr_m",
     "cushion_n",
     "cushion_compression_m",
     "chest_pitch_deg",
@@ -197,12 +202,16 @@ pub struct Limits {
 }
 
 /// The limits for the combined CG of the set-up: a from the rear axle, h
-/// above the ground, wheelbase L; rear drive; the downhill slip with the
-/// castors rolling (`rolling_resistance`) and the drive wheels held
-/// (`mu_tyre_ground`). Roll: the rigid frame on its tyres (roll centre on the
-/// ground, K_r = ∞, k_t per side = rear + castor tyre), with the track the
-/// lateral distance between the two side lines of the support polygon at
-/// the CG's x (docs/ride.md §8.5).
+/// above the ground, wheelbase L; the drive on the axle `drive_position`
+/// names (docs/ride.md §5.3–§5.4): climbing, the drive wheels' adhesion
+/// `mu_tyre_ground` against the castors' `rolling_resistance`; descending,
+/// the drive wheels held (`mu_tyre_ground`) and the castors rolling. Roll
+/// (§5.5): the chair on its tyres (k_t per side = drive + castor tyre) and,
+/// with `suspension = "independent"`, on its springs (roll centre on the
+/// ground, K_r = Σ ½ k_w B² over the axles from the wheel rates, the
+/// unsprung weight at the wheel centres); the track is the lateral distance
+/// between the two side lines of the support polygon at the CG's x
+/// (docs/ride.md §8.5).
 pub fn limits(p: &RideParams<f64>, s: &RideSetup<f64>) -> Limits {
     let (a, h, l) = (s.cg[0], s.cg[2], p.wheelbase_m);
     let g = PitchGeometry {
@@ -210,23 +219,60 @@ pub fn limits(p: &RideParams<f64>, s: &RideSetup<f64>) -> Limits {
         cg_height_m: h,
         wheelbase_m: l,
     };
-    let track = p.rear_track_m + (p.castor_track_m - p.rear_track_m) * a / l;
+    let (rear_track, front_track) = if s.drive_front {
+        (p.castor_track_m, p.drive_track_m)
+    } else {
+        (p.drive_track_m, p.castor_track_m)
+    };
+    let track = rear_track + (front_track - rear_track) * a / l;
+    let unsprung: f64 = s.unsprung_mass.iter().sum();
+    let (unsprung_height, roll_stiffness) = if unsprung > 0.0 {
+        let mut first = 0.0;
+        let mut k_r = 0.0;
+        for (w, wheel) in s.wheels.iter().enumerate() {
+            first += s.unsprung_mass[w] * wheel.radius;
+            // Half of each axle's ½ k B²: the two wheels of an axle are
+            // counted one by one.
+            let axle_track = if w < 2 {
+                p.drive_track_m
+            } else {
+                p.castor_track_m
+            };
+            k_r += 0.5
+                * suspension_roll_stiffness(
+                    s.k_diag[setup::Q_SUSPENSION + w],
+                    1.0,
+                    1.0,
+                    axle_track,
+                );
+        }
+        (first / unsprung, k_r)
+    } else {
+        (0.0, f64::INFINITY)
+    };
+    let sprung_mass = s.total_mass - unsprung;
+    let sprung_height = (s.total_mass * h - unsprung * unsprung_height) / sprung_mass;
     let roll = RollModel {
-        sprung_weight_n: s.total_mass * setup::G,
-        unsprung_weight_n: 0.0,
+        sprung_weight_n: sprung_mass * setup::G,
+        unsprung_weight_n: unsprung * setup::G,
         track_m: track,
-        sprung_cg_height_m: h,
+        sprung_cg_height_m: sprung_height,
         roll_centre_height_m: 0.0,
-        unsprung_cg_height_m: 0.0,
-        roll_stiffness_nm_per_rad: f64::INFINITY,
-        tyre_stiffness_n_per_m: p.rear_tyre_stiffness_n_per_m + p.castor_tyre_stiffness_n_per_m,
+        unsprung_cg_height_m: unsprung_height,
+        roll_stiffness_nm_per_rad: roll_stiffness,
+        tyre_stiffness_n_per_m: p.drive_tyre_stiffness_n_per_m + p.castor_tyre_stiffness_n_per_m,
+    };
+    let (drive, mu_front, mu_rear) = if s.drive_front {
+        (DriveAxle::Front, p.mu_tyre_ground, p.rolling_resistance)
+    } else {
+        (DriveAxle::Rear, p.rolling_resistance, p.mu_tyre_ground)
     };
     Limits {
         roll: roll.roll_limit(),
         pitch_up: uphill_pitch_limit(&g),
         pitch_down: downhill_pitch_limit(&g),
-        slip_up: uphill_slip_angle(&g, DriveAxle::Rear, p.mu_tyre_ground, p.rolling_resistance),
-        slip_down: downhill_slip_angle(&g, p.rolling_resistance, p.mu_tyre_ground),
+        slip_up: uphill_slip_angle(&g, drive, p.mu_tyre_ground, p.rolling_resistance),
+        slip_down: downhill_slip_angle(&g, mu_front, mu_rear),
     }
 }
 
@@ -298,6 +344,9 @@ pub fn trace_row<T: Real>(
     row.push(q[setup::Q_ROLL].f64() * deg);
     for w in 0..N_WHEELS {
         row.push(rep.load[w].f64());
+    }
+    for w in 0..N_WHEELS {
+        row.push(q[setup::Q_SUSPENSION + w].f64());
     }
     row.push(rep.cushion_n.f64());
     row.push((-q[Q_PELVIS]).f64());
@@ -383,6 +432,9 @@ fn state_status<T: Real>(st: &RideState<T>) -> u32 {
     }
     for i in [Q_PELVIS, setup::Q_SPINE, setup::Q_NECK] {
         bounded &= st.q[i].abs() < T::of(0.2);
+    }
+    for w in 0..N_WHEELS {
+        bounded &= st.q[setup::Q_SUSPENSION + w].abs() < T::of(0.2);
     }
     if !finite {
         STATUS_NONFINITE

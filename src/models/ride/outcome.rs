@@ -23,12 +23,19 @@ pub fn comfort_code(c: ComfortClass) -> u32 {
 }
 
 /// Labels of `status`, in code order.
-pub const RIDE_STATUSES: &[&str] = &["ok", "nonfinite", "unstable", "no_profile"];
+pub const RIDE_STATUSES: &[&str] = &["ok", "nonfinite", "unstable", "no_profile", "step_too_long"];
 pub const STATUS_OK: u32 = 0;
 pub const STATUS_NONFINITE: u32 = 1;
 pub const STATUS_UNSTABLE: u32 = 2;
 /// `profile = "file"` without a loaded table.
 pub const STATUS_NO_PROFILE: u32 = 3;
+/// `dt_ms` is too long for the scenario's stiffest mode, an unsprung mass
+/// on its tyre, spring and end stop (ω dt > [`MAX_OMEGA_DT`]): symplectic
+/// Euler would run away (its limit is ω dt = 2). Refused before it runs.
+pub const STATUS_STEP_TOO_LONG: u32 = 4;
+/// The largest ω dt of a wheel-hop mode a scenario may run with: half the
+/// integrator's stability limit, a margin for the modes' coupling.
+pub const MAX_OMEGA_DT: f64 = 1.0;
 
 output_registry! {
     /// One ride scenario's outcome, mirrored field for field by the WGSL kernel.
@@ -82,7 +89,7 @@ output_registry! {
         "pitch_limit_down_deg minus the largest nose-down pitch reached."
         => Headline::quantiles(8);
     slip_angle_up_deg: OutputKind::Real, "deg",
-        "Uphill slip angle, rear drive (Luo et al. §2.2, generalised).";
+        "Uphill slip angle with the drive wheels where drive_position puts them, castors rolling (Luo et al. §2.2, generalised).";
     slip_margin_up_deg: OutputKind::Real, "deg",
         "slip_angle_up_deg minus the largest nose-up pitch reached.";
     slip_angle_down_deg: OutputKind::Real, "deg",

@@ -30,6 +30,16 @@ pub const SIDE_BOTH: u32 = 0;
 pub const SIDE_LEFT: u32 = 1;
 pub const SIDE_RIGHT: u32 = 2;
 
+/// Values of `drive_position`: which axle the drive wheels are on.
+pub const DRIVE_POSITIONS: &[&str] = &["rear", "front"];
+pub const DRIVE_REAR: u32 = 0;
+pub const DRIVE_FRONT: u32 = 1;
+
+/// Values of `suspension`.
+pub const SUSPENSIONS: &[&str] = &["none", "independent"];
+pub const SUSPENSION_NONE: u32 = 0;
+pub const SUSPENSION_INDEPENDENT: u32 = 1;
+
 /// Values of `accelerometer`: what the chest and head signals are.
 pub const ACCELEROMETERS: &[&str] = &["inertial", "strapdown"];
 pub const ACCEL_INERTIAL: u32 = 0;
@@ -39,6 +49,10 @@ pub const ACCEL_STRAPDOWN: u32 = 1;
 /// occupant, 1.80 m, 50th percentile Chinese adult; the text's "65 kg" is
 /// not what the table sums to).
 pub const TABLE3_MASS_KG: f64 = 59.555;
+
+/// Luo et al. §4.1: the occupant is built for 65 kg (and 1.80 m); Table 3's
+/// segments are scaled to it in proportion.
+pub const LUO_OCCUPANT_MASS_KG: f64 = 65.0;
 
 param_registry! {
     /// Per-scenario ride parameters, one scalar per field in registry
@@ -51,11 +65,11 @@ param_registry! {
     obstacle_side: Kind::Choice(OBSTACLE_SIDES), "choice", 0, [0, 2], [0, 2],
         "Which wheel track a built-in obstacle spans: \"both\" (full width, Luo et al.), or only the \"left\" or \"right\" track (excites roll).";
     speed_mps: Kind::Real, "m/s", 0.28, [0.02, 3.0], [0.15, 1.5],
-        "Set forward speed of the drive (rear) axle (Luo et al.: 1.57 rad/s of its drive wheel = 0.28 m/s).";
+        "Set forward speed of the drive axle (Luo et al.: 1.57 rad/s of its drive wheel = 0.28 m/s).";
     drive_time_constant_s: Kind::Real, "s", 0, [0, 10], [0.05, 1.0],
-        "Time constant of the drive's speed loop (traction = total mass / τ × speed error, capped at mu_tyre_ground × rear load); 0 = ideal drive, speed held exactly through obstacles.";
+        "Time constant of the drive's speed loop (traction = total mass / τ × speed error, capped at mu_tyre_ground × drive-wheel load); 0 = ideal drive, speed held exactly through obstacles.";
     duration_s: Kind::Real, "s", 0, [0, 600], [0, 60],
-        "Record length; 0 = the whole road: until the leading (castor) axle, which starts at the road's origin, reaches its end.";
+        "Record length; 0 = the whole road: until the front axle, which starts at the road's origin, reaches its end.";
     ditch_run_in_m: Kind::Real, "m", 2.5, [0.2, 50], [1.0, 5.0],
         "Ditch road: level run-in before the ditch (Luo et al.: 2500 mm).";
     ditch_width_m: Kind::Real, "m", 0.10, [0.001, 2.0], [0.03, 0.3],
@@ -74,45 +88,69 @@ param_registry! {
         "Height of the back section (run-out) above the run-in (Luo et al.: 30 mm; docs/ride.md §8.1 gives the reading), reached by a vertical drop.";
     step_run_out_m: Kind::Real, "m", 2.0, [0.2, 50], [1.0, 5.0],
         "Length of the back section after the step (Luo et al.: 2000 mm).";
-    wheelbase_m: Kind::Real, "m", 0.55, [0.2, 1.2], [0.40, 0.65],
-        "Horizontal distance from the rear (drive) axle to the front castor axles (powered chairs 0.5–0.6 m, manual 0.4–0.45 m).";
-    rear_track_m: Kind::Real, "m", 0.55, [0.2, 1.2], [0.45, 0.65],
-        "Lateral distance between the two rear wheel contacts.";
+    drive_position: Kind::Choice(DRIVE_POSITIONS), "choice", 1, [0, 1], [0, 1],
+        "Which axle carries the drive wheels: \"front\" (Luo et al.'s prototype: drive wheels leading, castors behind) or \"rear\" (castors leading).";
+    wheelbase_m: Kind::Real, "m", 0.65, [0.2, 1.2], [0.40, 0.65],
+        "Horizontal distance between the drive axle and the castor axles (powered chairs 0.5–0.6 m, manual 0.4–0.45 m).";
+    drive_track_m: Kind::Real, "m", 0.55, [0.2, 1.2], [0.45, 0.65],
+        "Lateral distance between the two drive-wheel contacts.";
     castor_track_m: Kind::Real, "m", 0.48, [0.2, 1.2], [0.35, 0.60],
         "Lateral distance between the two castor contacts.";
-    rear_wheel_radius_m: Kind::Real, "m", 0.178, [0.03, 0.5], [0.15, 0.33],
-        "Rear (drive) wheel radius (Luo et al.: 0.28 m/s at 1.57 rad/s ⇒ 0.178 m; manual chairs 0.30 m).";
+    drive_wheel_radius_m: Kind::Real, "m", 0.178, [0.03, 0.5], [0.15, 0.33],
+        "Drive wheel radius (Luo et al.: 0.28 m/s at 1.57 rad/s ⇒ 0.178 m, a 14-inch wheel; manual chairs 0.30 m).";
     castor_radius_m: Kind::Real, "m", 0.10, [0.02, 0.4], [0.05, 0.13],
-        "Front castor wheel radius (8-inch castor; 6-inch 0.075 m).";
-    rear_tyre_stiffness_n_per_m: Kind::Real, "N/m", 1.0e5, [1e3, 1e7], [5e4, 2.5e5],
-        "Radial (vertical) stiffness of one rear tyre.";
-    rear_tyre_damping_ns_per_m: Kind::Real, "N s/m", 200, [0, 1e5], [50, 600],
-        "Radial damping of one rear tyre.";
+        "Castor wheel radius (8-inch castor; 6-inch 0.075 m).";
+    drive_tyre_stiffness_n_per_m: Kind::Real, "N/m", 1.0e5, [1e3, 1e7], [5e4, 2.5e5],
+        "Radial (vertical) stiffness of one drive tyre.";
+    drive_tyre_damping_ns_per_m: Kind::Real, "N s/m", 200, [0, 1e5], [50, 600],
+        "Radial damping of one drive tyre.";
     castor_tyre_stiffness_n_per_m: Kind::Real, "N/m", 1.5e5, [1e3, 1e7], [5e4, 4e5],
         "Radial (vertical) stiffness of one castor tyre (solid or semi-pneumatic).";
     castor_tyre_damping_ns_per_m: Kind::Real, "N s/m", 150, [0, 1e5], [50, 600],
         "Radial damping of one castor tyre.";
-    rear_tyre_contact_length_m: Kind::Real, "m", 0.06, [0, 0.3], [0, 0.1],
-        "Rear tyre tandem-cam spacing (its contact-patch length): the effective road is the mean of two wheel-radius envelopes this far apart; 0 = one rigid circle.";
-    castor_tyre_contact_length_m: Kind::Real, "m", 0.04, [0, 0.3], [0, 0.08],
+    drive_tyre_contact_length_m: Kind::Real, "m", 0.085, [0, 0.3], [0, 0.1],
+        "Drive tyre tandem-cam spacing (its contact-patch length): the effective road is the mean of two wheel-radius envelopes this far apart; 0 = one rigid circle.";
+    castor_tyre_contact_length_m: Kind::Real, "m", 0.075, [0, 0.3], [0, 0.08],
         "Castor tyre tandem-cam spacing (contact-patch length); 0 = one rigid circle.";
+    suspension: Kind::Choice(SUSPENSIONS), "choice", 1, [0, 1], [0, 1],
+        "\"independent\": each wheel on its own spring–damper with bump and rebound stops, the seat on the sprung frame (Luo et al. §2.1); \"none\": wheels fixed to a rigid frame.";
+    drive_unsprung_mass_kg: Kind::Real, "kg", 8.0, [0.1, 40], [4, 14],
+        "Unsprung mass at one drive wheel (wheel, tyre, hub motor and gearbox, part of the swing arm); part of wheelchair_mass_kg.";
+    castor_unsprung_mass_kg: Kind::Real, "kg", 1.5, [0.05, 20], [0.5, 3],
+        "Unsprung mass at one castor (wheel, fork, part of the arm); part of wheelchair_mass_kg.";
+    drive_suspension_hz: Kind::Real, "Hz", 3.6, [0.5, 30], [2.5, 8],
+        "Natural frequency of the sprung mass on one drive-wheel spring, √(k/m)/2π with m the corner's static sprung load / g: the spring rate is set for the occupant's weight, as manufacturers set it.";
+    castor_suspension_hz: Kind::Real, "Hz", 8.0, [0.5, 30], [2.5, 8],
+        "Natural frequency of the sprung mass on one castor spring (as drive_suspension_hz).";
+    drive_suspension_damping_ratio: Kind::Real, "-", 0.7, [0, 3], [0.1, 0.7],
+        "Damping of one drive-wheel suspension as a fraction of critical for its corner's sprung mass.";
+    castor_suspension_damping_ratio: Kind::Real, "-", 0.6, [0, 3], [0.1, 0.7],
+        "Damping of one castor suspension as a fraction of critical for its corner's sprung mass.";
+    drive_suspension_travel_m: Kind::Real, "m", 0.025, [0, 0.2], [0.01, 0.05],
+        "Bump travel of a drive-wheel suspension: compression from the static ride height to its bump stop.";
+    castor_suspension_travel_m: Kind::Real, "m", 0.025, [0, 0.2], [0.01, 0.05],
+        "Bump travel of a castor suspension: compression from the static ride height to its bump stop.";
+    suspension_rebound_m: Kind::Real, "m", 0.015, [0, 0.2], [0.005, 0.03],
+        "Rebound travel of every suspension: extension from the static ride height to its stop (a preloaded spring holds the wheel there when it leaves the ground).";
+    bump_stop_stiffness_n_per_m: Kind::Real, "N/m", 2.0e5, [1e3, 1e8], [5e4, 1e6],
+        "Stiffness of the elastomer stops at the ends of every suspension's travel (unilateral, added to the spring).";
     wheelchair_mass_kg: Kind::Real, "kg", 50, [4, 300], [15, 120],
-        "Wheelchair mass, wheels and batteries included (rigid frame, no suspension).";
-    wheelchair_cg_x_m: Kind::Real, "m", 0.22, [-0.3, 1.0], [0.05, 0.30],
-        "Wheelchair (empty) centre of gravity ahead of the rear axle.";
+        "Wheelchair mass, wheels, unsprung masses and batteries included.";
+    wheelchair_cg_x_m: Kind::Real, "m", 0.32, [-0.3, 1.0], [0.05, 0.45],
+        "Wheelchair (empty) centre of gravity ahead of the rear axle (drive or castor, as drive_position puts them).";
     wheelchair_cg_height_m: Kind::Real, "m", 0.30, [0.05, 1.0], [0.20, 0.45],
         "Wheelchair (empty) centre of gravity height above the ground.";
-    wheelchair_pitch_inertia_kgm2: Kind::Real, "kg m^2", 3.0, [0.05, 100], [0.5, 10],
-        "Wheelchair pitch moment of inertia about its centre of gravity.";
-    wheelchair_roll_inertia_kgm2: Kind::Real, "kg m^2", 2.5, [0.05, 100], [0.5, 10],
-        "Wheelchair roll moment of inertia about its centre of gravity.";
+    wheelchair_pitch_inertia_kgm2: Kind::Real, "kg m^2", 5.0, [0.05, 100], [0.5, 10],
+        "Pitch moment of inertia of the wheelchair frame (the empty chair less its unsprung masses; with suspension = \"none\", the whole chair) about its own centre of gravity.";
+    wheelchair_roll_inertia_kgm2: Kind::Real, "kg m^2", 4.0, [0.05, 100], [0.5, 10],
+        "Roll moment of inertia of the wheelchair frame (as the pitch one) about its own centre of gravity.";
     seat_height_m: Kind::Real, "m", 0.50, [0.2, 1.0], [0.42, 0.58],
         "Height of the uncompressed cushion top under the ischial tuberosities.";
-    seat_x_m: Kind::Real, "m", 0.15, [-0.3, 0.8], [0.0, 0.25],
-        "Ischial tuberosities ahead of the rear axle.";
-    occupant_mass_kg: Kind::Real, "kg", TABLE3_MASS_KG, [20, 200], [45, 110],
-        "Occupant mass; Luo et al. Table 3's segments (59.555 kg in all) scaled in proportion.";
-    cushion_stiffness_n_per_m: Kind::Real, "N/m", 2.0e4, [1e3, 1e7], [1e4, 8e4],
+    seat_x_m: Kind::Real, "m", 0.45, [-0.3, 0.8], [0.0, 0.50],
+        "Ischial tuberosities ahead of the rear axle (drive or castor, as drive_position puts them).";
+    occupant_mass_kg: Kind::Real, "kg", LUO_OCCUPANT_MASS_KG, [20, 200], [45, 110],
+        "Occupant mass (Luo et al. §4.1: 65 kg); Luo et al. Table 3's segments (59.555 kg in all) scaled in proportion.";
+    cushion_stiffness_n_per_m: Kind::Real, "N/m", 2.3e4, [1e3, 1e7], [1e4, 8e4],
         "Vertical stiffness of the seat cushion and buttock tissue in series under the pelvis (unilateral).";
     cushion_damping_ns_per_m: Kind::Real, "N s/m", 500, [0, 1e5], [200, 2500],
         "Vertical damping of the cushion and buttock tissue.";
@@ -124,7 +162,7 @@ param_registry! {
         "Axial stiffness between chest and head (cervical spine).";
     neck_axial_damping_ns_per_m: Kind::Real, "N s/m", 300, [0, 1e5], [50, 1000],
         "Axial damping between chest and head.";
-    lumbar_pitch_stiffness_nm_per_rad: Kind::Real, "N m/rad", 300, [0, 1e5], [150, 2000],
+    lumbar_pitch_stiffness_nm_per_rad: Kind::Real, "N m/rad", 150, [0, 1e5], [150, 2000],
         "Chest flexion–extension stiffness about the lumbar joint: spine, muscle tone and backrest support, small amplitude.";
     lumbar_pitch_damping_nms_per_rad: Kind::Real, "N m s/rad", 50, [0, 1e4], [10, 150],
         "Chest flexion–extension damping about the lumbar joint.";
@@ -132,9 +170,9 @@ param_registry! {
         "Chest lateral-bending stiffness about the lumbar joint (with backrest and armrest support).";
     lumbar_roll_damping_nms_per_rad: Kind::Real, "N m s/rad", 50, [0, 1e4], [10, 150],
         "Chest lateral-bending damping about the lumbar joint.";
-    neck_pitch_stiffness_nm_per_rad: Kind::Real, "N m/rad", 85, [0, 1e4], [30, 200],
+    neck_pitch_stiffness_nm_per_rad: Kind::Real, "N m/rad", 75, [0, 1e4], [30, 200],
         "Head flexion–extension stiffness about C7/T1.";
-    neck_pitch_damping_nms_per_rad: Kind::Real, "N m s/rad", 4.0, [0, 1e3], [0.5, 10],
+    neck_pitch_damping_nms_per_rad: Kind::Real, "N m s/rad", 5.4, [0, 1e3], [0.5, 10],
         "Head flexion–extension damping about C7/T1.";
     neck_roll_stiffness_nm_per_rad: Kind::Real, "N m/rad", 85, [0, 1e4], [30, 200],
         "Head lateral-bending stiffness about C7/T1.";

@@ -10,13 +10,15 @@
 //! # Frames and coordinates
 //!
 //! Chair frame: origin on the ground midway between the rear wheel contacts,
-//! x forward (direction of travel), y to the left, z up. The rear (drive)
-//! axle is at (0, ·, r_rear), the castor axles at (L, ·, r_castor). Pitch θ
-//! is positive nose-down (+z turning toward +x, docs/brief.md §1); roll φ is
-//! positive left side down (+z turning toward +y).
+//! x forward (direction of travel), y to the left, z up. The rear axle is at
+//! x = 0, the front one at x = L; `drive_position` puts the drive wheels
+//! (radius r_d) on one and the castors on the other. Pitch θ is positive
+//! nose-down (+z turning toward +x, docs/brief.md §1); roll φ is positive
+//! left side down (+z turning toward +y).
 //!
-//! Eleven generalised coordinates, displacements from the nominal geometry
-//! (tyres and cushion unloaded, occupant in the seated posture):
+//! Fifteen generalised coordinates, displacements from the nominal geometry
+//! (tyres, springs and cushion at their nominal lengths, occupant in the
+//! seated posture):
 //!
 //! | index | coordinate | meaning |
 //! |---|---|---|
@@ -31,15 +33,18 @@
 //! | 8 | θ_h | head pitch relative to the chest, about C7/T1 |
 //! | 9 | φ_h | head roll relative to the chest |
 //! | 10 | x | drive-axle lag behind the set-speed position v t |
+//! | 11–14 | s_w | wheel w's centre up relative to the frame (suspension compression), wheels in [`WHEEL_NAMES`] order |
 //!
 //! The drive axle moves forward at the set speed plus the lag x, which the
 //! drive's speed loop holds near zero (x is pinned for an ideal drive,
 //! `drive_time_constant_s = 0`), and the frame is held laterally at the
 //! ground (tyre side forces), so a frame point p moves by
-//! dX = x + (z_p − r_rear) θ, dY = z_p φ,
+//! dX = x + (z_p − r_d) θ, dY = z_p φ,
 //! dZ = z − (x_p − x_cg) θ − y_p φ; a chest point by the lumbar joint's
 //! motion plus the rotation θ + θ_c about it and the axial s_c, a head point
-//! likewise about C7/T1. Kinematics are linear in q (small angles), so the
+//! likewise about C7/T1; a wheel centre by its frame point's motion plus
+//! s_w vertically (`suspension = "none"` pins s_w at 0 and keeps the
+//! unsprung masses in the frame). Kinematics are linear in q (small angles), so the
 //! mass matrix M = Σ m JᵀJ + I EᵀE is constant; the second-order part of the
 //! gravity potential, which a linear kinematics drops and which makes the
 //! chest and head inverted pendulums, is kept as the constant geometric
@@ -49,13 +54,15 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::filter::StreamingWeighting;
-use super::params::{ACCEL_STRAPDOWN, PROFILE_FILE, RideParams};
+use super::params::{
+    ACCEL_STRAPDOWN, DRIVE_FRONT, PROFILE_FILE, RideParams, SUSPENSION_INDEPENDENT,
+};
 use super::profile::{Polyline, builtin_tracks, envelope};
 use super::{RideTables, Track};
 use crate::comfort::{Weighting, WeightingError};
 use crate::num::real::Real;
 
-pub const N_DOF: usize = 11;
+pub const N_DOF: usize = 15;
 pub const Q_Z: usize = 0;
 pub const Q_PITCH: usize = 1;
 pub const Q_ROLL: usize = 2;
@@ -67,10 +74,13 @@ pub const Q_NECK: usize = 7;
 pub const Q_HEAD_PITCH: usize = 8;
 pub const Q_HEAD_ROLL: usize = 9;
 pub const Q_X: usize = 10;
+/// Wheel w's suspension coordinate is `Q_SUSPENSION + w`.
+pub const Q_SUSPENSION: usize = 11;
 
-/// Wheels: rear left, rear right, castor left, castor right.
+/// Wheels: drive left, drive right, castor left, castor right (the drive
+/// wheels are the rear or the front ones as `drive_position` says).
 pub const N_WHEELS: usize = 4;
-pub const WHEEL_NAMES: [&str; N_WHEELS] = ["rl", "rr", "cl", "cr"];
+pub const WHEEL_NAMES: [&str; N_WHEELS] = ["dl", "dr", "cl", "cr"];
 
 /// Weighted channels: chest x, y, z, head x, y, z.
 pub const N_CHANNELS: usize = 6;
@@ -339,6 +349,10 @@ pub struct Wheel<T> {
     pub jz: [T; N_DOF],
     /// Static load of the rigid-frame statics, N (for K_G).
     pub static_load: T,
+    /// Suspension travel from the static ride height to the bump stop
+    /// (compression) and to the rebound stop (extension), m.
+    pub bump_m: T,
+    pub rebound_m: T,
 }
 
 /// Everything the step needs, derived once per scenario.
@@ -369,10 +383,12 @@ pub struct RideSetup<T> {
     pub cushion_k: T,
     pub cushion_c: T,
     pub wheels: [Wheel<T>; N_WHEELS],
+    /// Stiffness of the suspension's end stops, N/m (0 without suspension).
+    pub bump_stop_k: T,
     /// Speed loop of the drive: traction `F = −gain · ẋ` on the lag x,
-    /// capped at `traction_mu` times the rear wheels' load, acting at the
-    /// rear contacts (rows `drive_row`: the contact point's dX, so the
-    /// motor's torque reaction pitches the frame).
+    /// capped at `traction_mu` times the drive wheels' load (wheels 0 and
+    /// 1), acting at the drive contacts (rows `drive_row`: the contact
+    /// point's dX, so the motor's torque reaction pitches the frame).
     pub drive_gain: T,
     pub traction_mu: T,
     pub drive_row: [T; N_DOF],
@@ -399,10 +415,16 @@ pub struct RideSetup<T> {
     pub q0: [T; N_DOF],
     /// Statics of the whole chair (reporting and stability): total mass,
     /// combined CG (x ahead of the rear axle, z above the ground) at the
-    /// nominal geometry, and the bodies.
+    /// nominal geometry, and the bodies (the frame body is the sprung part
+    /// of the chair when it has a suspension).
     pub total_mass: f64,
     pub cg: [f64; 3],
     pub bodies: [Body; N_BODIES],
+    /// Unsprung mass at each wheel, kg (0 without suspension: the wheels
+    /// are part of the frame body).
+    pub unsprung_mass: [f64; N_WHEELS],
+    /// Which axle drives.
+    pub drive_front: bool,
     /// Why the scenario cannot run (an outcome status), if it cannot.
     pub invalid: Option<u32>,
 }
@@ -427,7 +449,7 @@ fn scale(a: [f64; N_DOF], s: f64) -> [f64; N_DOF] {
 
 /// The linear kinematics of the chain (module docs).
 struct Chain {
-    rear_axle_z: f64,
+    drive_axle_z: f64,
     frame_cg: [f64; 3],
     lumbar: [f64; 3],
     neck: [f64; 3],
@@ -436,7 +458,7 @@ struct Chain {
 impl Chain {
     fn frame_point(&self, p: [f64; 3]) -> PointJ<f64> {
         PointJ {
-            x: add(unit(Q_X), scale(unit(Q_PITCH), p[2] - self.rear_axle_z)),
+            x: add(unit(Q_X), scale(unit(Q_PITCH), p[2] - self.drive_axle_z)),
             y: scale(unit(Q_ROLL), p[2]),
             z: add(
                 unit(Q_Z),
@@ -574,6 +596,34 @@ pub fn solve(mut a: [[f64; N_DOF]; N_DOF], mut b: [f64; N_DOF]) -> Option<[f64; 
     Some(x)
 }
 
+/// `x > 0`, false for NaN (so a NaN pivot or load is never accepted).
+fn positive(x: f64) -> bool {
+    x > 0.0
+}
+
+/// Whether the symmetric `a` is positive definite: its Cholesky
+/// factorisation exists with positive pivots.
+fn positive_definite(a: &[[f64; N_DOF]; N_DOF]) -> bool {
+    let mut l = [[0.0; N_DOF]; N_DOF];
+    for i in 0..N_DOF {
+        for j in 0..=i {
+            let mut sum = a[i][j];
+            for k in 0..j {
+                sum -= l[i][k] * l[j][k];
+            }
+            if i == j {
+                if !positive(sum) {
+                    return false;
+                }
+                l[i][i] = sum.sqrt();
+            } else {
+                l[i][j] = sum / l[j][j];
+            }
+        }
+    }
+    true
+}
+
 /// The inverse of `a` column by column; `None` if singular.
 fn inverse(a: &[[f64; N_DOF]; N_DOF]) -> Option<[[f64; N_DOF]; N_DOF]> {
     let mut inv = [[0.0; N_DOF]; N_DOF];
@@ -622,7 +672,7 @@ impl RideSetup<f64> {
         let seat = [p.seat_x_m, 0.0, p.seat_height_m];
         let at_seat = |r: [f64; 3]| [seat[0] + r[0], seat[1] + r[1], seat[2] + r[2]];
         let chain = Chain {
-            rear_axle_z: p.rear_wheel_radius_m,
+            drive_axle_z: p.drive_wheel_radius_m,
             frame_cg: [p.wheelchair_cg_x_m, 0.0, p.wheelchair_cg_height_m],
             lumbar: at_seat([LUMBAR_JOINT[0], 0.0, LUMBAR_JOINT[1]]),
             neck: at_seat([NECK_JOINT[0], 0.0, NECK_JOINT[1]]),
@@ -637,16 +687,54 @@ impl RideSetup<f64> {
                 first[sg.body][k] += s * sg.mass_kg * at_seat(sg.pos)[k];
             }
         }
+        // The wheel centres, in WHEEL_NAMES order, and what each one weighs
+        // below its spring.
+        let l = p.wheelbase_m;
+        let drive_front = RideParams::code(p.drive_position) == DRIVE_FRONT;
+        let sprung = RideParams::code(p.suspension) == SUSPENSION_INDEPENDENT;
+        let (x_drive, x_castor) = if drive_front { (l, 0.0) } else { (0.0, l) };
+        let centre = |w: usize| -> [f64; 3] {
+            let side = if w.is_multiple_of(2) { 0.5 } else { -0.5 };
+            if w < 2 {
+                [x_drive, side * p.drive_track_m, p.drive_wheel_radius_m]
+            } else {
+                [x_castor, side * p.castor_track_m, p.castor_radius_m]
+            }
+        };
+        let unsprung_mass: [f64; N_WHEELS] = std::array::from_fn(|w| match (sprung, w < 2) {
+            (false, _) => 0.0,
+            (true, true) => p.drive_unsprung_mass_kg,
+            (true, false) => p.castor_unsprung_mass_kg,
+        });
+        let mut invalid = None;
         mass[BODY_FRAME] = p.wheelchair_mass_kg;
         first[BODY_FRAME] = chain.frame_cg.map(|v| v * p.wheelchair_mass_kg);
-        let mut cg = [[0.0; 3]; N_BODIES];
-        for b in 0..N_BODIES {
-            cg[b] = first[b].map(|v| v / mass[b]);
-        }
         let mut i_pitch = [0.0; N_BODIES];
         let mut i_roll = [0.0; N_BODIES];
         i_pitch[BODY_FRAME] = p.wheelchair_pitch_inertia_kgm2;
         i_roll[BODY_FRAME] = p.wheelchair_roll_inertia_kgm2;
+        if sprung {
+            // The sprung frame is the chair less its unsprung masses (the
+            // mass and CG parameters describe the whole empty chair; the
+            // inertias are the frame's own, docs/ride.md §8.3).
+            for w in 0..N_WHEELS {
+                let (mu, pw) = (unsprung_mass[w], centre(w));
+                mass[BODY_FRAME] -= mu;
+                for k in 0..3 {
+                    first[BODY_FRAME][k] -= mu * pw[k];
+                }
+            }
+            if !positive(mass[BODY_FRAME]) {
+                // The unsprung masses outweigh the chair: no such chair.
+                invalid = Some(super::outcome::STATUS_UNSTABLE);
+                mass[BODY_FRAME] = 1e-3;
+                first[BODY_FRAME] = chain.frame_cg.map(|v| v * 1e-3);
+            }
+        }
+        let mut cg = [[0.0; 3]; N_BODIES];
+        for b in 0..N_BODIES {
+            cg[b] = first[b].map(|v| v / mass[b]);
+        }
         for sg in &TABLE3 {
             let c = cg[sg.body];
             let q = at_seat(sg.pos);
@@ -673,13 +761,26 @@ impl RideSetup<f64> {
                 roll,
             }
         });
-        let total_mass: f64 = mass.iter().sum();
+        let total_mass: f64 = mass.iter().sum::<f64>() + unsprung_mass.iter().sum::<f64>();
         let mut cg_all = [0.0; 3];
         for b in &bodies {
             for k in 0..3 {
                 cg_all[k] += b.mass * b.cg[k] / total_mass;
             }
         }
+        for w in 0..N_WHEELS {
+            for k in 0..3 {
+                cg_all[k] += unsprung_mass[w] * centre(w)[k] / total_mass;
+            }
+        }
+        // Rows of the wheel centres: their frame point, plus the suspension.
+        let wheel_j = |w: usize| {
+            let mut j = chain.frame_point(centre(w));
+            if sprung {
+                j.z[Q_SUSPENSION + w] = 1.0;
+            }
+            j
+        };
 
         // Mass matrix and gravity.
         let mut m = [[0.0; N_DOF]; N_DOF];
@@ -694,6 +795,17 @@ impl RideSetup<f64> {
                 gz[i] += b.mass * G * b.j.z[i];
             }
         }
+        for w in 0..N_WHEELS {
+            let (mu, j) = (unsprung_mass[w], wheel_j(w));
+            if mu > 0.0 {
+                add_outer(&mut m, &j.x, &j.x, mu);
+                add_outer(&mut m, &j.y, &j.y, mu);
+                add_outer(&mut m, &j.z, &j.z, mu);
+                for i in 0..N_DOF {
+                    gz[i] += mu * G * j.z[i];
+                }
+            }
+        }
         let mut q_const = gz.map(|v| -v);
         // Postural preload: muscle tone and backrest hold the seated posture,
         // so the joints' springs are neutral in it (docs/ride.md §8.4).
@@ -702,54 +814,57 @@ impl RideSetup<f64> {
             G * (ch.mass * (ch.cg[0] - chain.lumbar[0]) + hd.mass * (hd.cg[0] - chain.lumbar[0]));
         q_const[Q_HEAD_PITCH] -= G * hd.mass * (hd.cg[0] - chain.neck[0]);
 
-        // Wheels.
-        let l = p.wheelbase_m;
+        // Wheels: the rigid statics of the combined CG share the weight
+        // between the rear (x = 0) and front (x = L) axles.
         let a = cg_all[0];
         let weight = total_mass * G;
         let rear_load = weight * (l - a) / (2.0 * l);
-        let castor_load = weight * a / (2.0 * l);
-        let wheel = |rear: bool, left: bool| {
-            let (x, track, r, k, c, contact, load) = if rear {
+        let front_load = weight * a / (2.0 * l);
+        let (drive_load, castor_load) = if drive_front {
+            (front_load, rear_load)
+        } else {
+            (rear_load, front_load)
+        };
+        let wheel = |w: usize| {
+            let (r, k, c, contact, load, bump) = if w < 2 {
                 (
-                    0.0,
-                    p.rear_track_m,
-                    p.rear_wheel_radius_m,
-                    p.rear_tyre_stiffness_n_per_m,
-                    p.rear_tyre_damping_ns_per_m,
-                    p.rear_tyre_contact_length_m,
-                    rear_load,
+                    p.drive_wheel_radius_m,
+                    p.drive_tyre_stiffness_n_per_m,
+                    p.drive_tyre_damping_ns_per_m,
+                    p.drive_tyre_contact_length_m,
+                    drive_load,
+                    p.drive_suspension_travel_m,
                 )
             } else {
                 (
-                    l,
-                    p.castor_track_m,
                     p.castor_radius_m,
                     p.castor_tyre_stiffness_n_per_m,
                     p.castor_tyre_damping_ns_per_m,
                     p.castor_tyre_contact_length_m,
                     castor_load,
+                    p.castor_suspension_travel_m,
                 )
             };
-            let y = if left { 0.5 * track } else { -0.5 * track };
-            let j = chain.frame_point([x, y, r]);
+            let j = wheel_j(w);
             Wheel {
                 radius: r,
                 stiffness: k,
                 damping: c,
                 half_contact: 0.5 * contact,
-                x0: x - l,
-                track: if left { Track::Left } else { Track::Right },
+                x0: centre(w)[0] - l,
+                track: if w.is_multiple_of(2) {
+                    Track::Left
+                } else {
+                    Track::Right
+                },
                 jx: j.x,
                 jz: j.z,
                 static_load: load,
+                bump_m: if sprung { bump } else { 0.0 },
+                rebound_m: if sprung { p.suspension_rebound_m } else { 0.0 },
             }
         };
-        let wheels = [
-            wheel(true, true),
-            wheel(true, false),
-            wheel(false, true),
-            wheel(false, false),
-        ];
+        let wheels: [Wheel<f64>; N_WHEELS] = std::array::from_fn(wheel);
 
         // Geometric stiffness: second-order gravity potential of every body
         // and of the tyre preloads (docs/ride.md §8.4).
@@ -758,6 +873,25 @@ impl RideSetup<f64> {
             for (dz, e, f) in chain.offsets(bi, b.cg) {
                 add_outer(&mut kg, &e, &e, -G * b.mass * dz);
                 add_outer(&mut kg, &f, &f, -G * b.mass * dz);
+            }
+        }
+        for w in 0..N_WHEELS {
+            // An unsprung mass is a frame-fixed point to second order: the
+            // spring moves it only vertically.
+            let dz = centre(w)[2] - chain.frame_cg[2];
+            if unsprung_mass[w] > 0.0 {
+                add_outer(
+                    &mut kg,
+                    &unit(Q_PITCH),
+                    &unit(Q_PITCH),
+                    -G * unsprung_mass[w] * dz,
+                );
+                add_outer(
+                    &mut kg,
+                    &unit(Q_ROLL),
+                    &unit(Q_ROLL),
+                    -G * unsprung_mass[w] * dz,
+                );
             }
         }
         for w in &wheels {
@@ -780,10 +914,48 @@ impl RideSetup<f64> {
         c_diag[Q_HEAD_PITCH] = p.neck_pitch_damping_nms_per_rad;
         k_diag[Q_HEAD_ROLL] = p.neck_roll_stiffness_nm_per_rad;
         c_diag[Q_HEAD_ROLL] = p.neck_roll_damping_nms_per_rad;
+        let mut free = [1.0; N_DOF];
+        let dt = p.dt_ms * 1e-3;
+        if sprung {
+            // Each spring is preloaded with its corner's sprung load (the
+            // rigid statics), so the chair stands at its design ride height
+            // whatever the rate; the rate and damper follow from the corner's
+            // sprung mass, as a spring set for the user's weight does
+            // (docs/ride.md §8.3).
+            for w in 0..N_WHEELS {
+                let (hz, zeta) = if w < 2 {
+                    (p.drive_suspension_hz, p.drive_suspension_damping_ratio)
+                } else {
+                    (p.castor_suspension_hz, p.castor_suspension_damping_ratio)
+                };
+                let preload = wheels[w].static_load - unsprung_mass[w] * G;
+                if !positive(preload) {
+                    invalid = Some(super::outcome::STATUS_UNSTABLE);
+                }
+                let corner_mass = preload.max(0.0) / G;
+                let omega = 2.0 * std::f64::consts::PI * hz;
+                k_diag[Q_SUSPENSION + w] = omega * omega * corner_mass;
+                c_diag[Q_SUSPENSION + w] = 2.0 * zeta * omega * corner_mass;
+                q_const[Q_SUSPENSION + w] -= preload;
+                // The wheel hop: the unsprung mass between its tyre and its
+                // spring, an end stop engaged (the stiffest it gets).
+                let hop = ((wheels[w].stiffness
+                    + k_diag[Q_SUSPENSION + w]
+                    + p.bump_stop_stiffness_n_per_m)
+                    / unsprung_mass[w])
+                    .sqrt();
+                if hop * dt > super::outcome::MAX_OMEGA_DT {
+                    invalid = Some(super::outcome::STATUS_STEP_TOO_LONG);
+                }
+            }
+        } else {
+            for w in 0..N_WHEELS {
+                free[Q_SUSPENSION + w] = 0.0;
+            }
+        }
 
         // Road.
         let from_file = RideParams::code(p.profile) == PROFILE_FILE;
-        let mut invalid = None;
         let (left, right, road_length) = match builtin_tracks(p) {
             Some((l, r)) => {
                 let len = l.end_x().max(r.end_x());
@@ -806,7 +978,6 @@ impl RideSetup<f64> {
             invalid = Some(super::outcome::STATUS_UNSTABLE);
         }
 
-        let dt = p.dt_ms * 1e-3;
         let duration = if p.duration_s > 0.0 {
             p.duration_s
         } else {
@@ -833,7 +1004,6 @@ impl RideSetup<f64> {
 
         let (cp, cr) = chain.chest_angles();
         let (hp, hr) = chain.head_angles();
-        let mut free = [1.0; N_DOF];
         let drive_gain = if p.drive_time_constant_s > 0.0 {
             total_mass / p.drive_time_constant_s
         } else {
@@ -859,9 +1029,14 @@ impl RideSetup<f64> {
             cushion_k: p.cushion_stiffness_n_per_m,
             cushion_c: p.cushion_damping_ns_per_m,
             wheels,
+            bump_stop_k: if sprung {
+                p.bump_stop_stiffness_n_per_m
+            } else {
+                0.0
+            },
             drive_gain,
             traction_mu: p.mu_tyre_ground,
-            drive_row: chain.frame_point([0.0, 0.0, 0.0]).x,
+            drive_row: chain.frame_point([x_drive, 0.0, 0.0]).x,
             chest: bodies[BODY_CHEST].j,
             head: bodies[BODY_HEAD].j,
             seat: chain.frame_point(seat),
@@ -883,6 +1058,8 @@ impl RideSetup<f64> {
             total_mass,
             cg: cg_all,
             bodies,
+            unsprung_mass,
+            drive_front,
             invalid,
         };
         setup.finalize(tables);
@@ -916,7 +1093,12 @@ impl RideSetup<f64> {
     /// The static equilibrium on the road under the wheels' start positions
     /// (every tyre and the cushion in contact, linear springs):
     /// `(K_G + K_int + Σ k J_zᵀJ_z) q = Q_const + Σ k J_zᵀ (E − r)`,
-    /// restricted to the free coordinates. `None` if singular.
+    /// restricted to the free coordinates. `None` if singular, or if that
+    /// stiffness is not positive definite: then the equilibrium is
+    /// unstable — gravity's toppling stiffness outgrows the springs' (a
+    /// trunk too soft for the mass above the lumbar joint, a chair too soft
+    /// in pitch on its suspension) — and a run from it would only record
+    /// the fall.
     pub fn equilibrium<U: Real>(&self, tables: &RideTables<U>) -> Option<[f64; N_DOF]> {
         if self.from_file && !tables.is_loaded() {
             return Some([0.0; N_DOF]);
@@ -943,7 +1125,11 @@ impl RideSetup<f64> {
                 rhs[i] = 0.0;
             }
         }
-        solve(restrict(&k, &free), rhs)
+        let k = restrict(&k, &free);
+        if !positive_definite(&k) {
+            return None;
+        }
+        solve(k, rhs)
     }
 
     /// The effective road under wheel `w` at its start position: from the
@@ -977,6 +1163,8 @@ impl RideSetup<f64> {
             jx: cast_row(&w.jx),
             jz: cast_row(&w.jz),
             static_load: T::of(w.static_load),
+            bump_m: T::of(w.bump_m),
+            rebound_m: T::of(w.rebound_m),
         };
         RideSetup {
             dt: T::of(self.dt),
@@ -996,6 +1184,7 @@ impl RideSetup<f64> {
             cushion_k: T::of(self.cushion_k),
             cushion_c: T::of(self.cushion_c),
             wheels: std::array::from_fn(|i| wheel(&self.wheels[i])),
+            bump_stop_k: T::of(self.bump_stop_k),
             drive_gain: T::of(self.drive_gain),
             traction_mu: T::of(self.traction_mu),
             drive_row: cast_row(&self.drive_row),
@@ -1016,6 +1205,8 @@ impl RideSetup<f64> {
             total_mass: self.total_mass,
             cg: self.cg,
             bodies: self.bodies,
+            unsprung_mass: self.unsprung_mass,
+            drive_front: self.drive_front,
             invalid: self.invalid,
         }
     }
