@@ -736,15 +736,52 @@ fn nominal_runs_reproduce_luo_tables_4_and_5() {
     );
 }
 
+/// The chair and occupant of the ride model before issue 13: rear drive,
+/// no suspension, its wheelbase, CG, inertias, seat, occupant and joints.
+fn pre_issue_13(profile: u32) -> RideParams<f64> {
+    let mut p = rigid(with_profile(profile));
+    p.drive_position = DRIVE_REAR as f64;
+    p.wheelbase_m = 0.55;
+    p.wheelchair_cg_x_m = 0.22;
+    p.wheelchair_pitch_inertia_kgm2 = 3.0;
+    p.wheelchair_roll_inertia_kgm2 = 2.5;
+    p.seat_x_m = 0.15;
+    p.occupant_mass_kg = chairsim::models::ride::params::TABLE3_MASS_KG;
+    p.cushion_stiffness_n_per_m = 2e4;
+    p.lumbar_pitch_stiffness_nm_per_rad = 300.0;
+    p.neck_pitch_stiffness_nm_per_rad = 85.0;
+    p.neck_pitch_damping_nms_per_rad = 4.0;
+    p.drive_tyre_contact_length_m = 0.06;
+    p.castor_tyre_contact_length_m = 0.04;
+    p
+}
+
+#[test]
+fn the_rigid_rear_drive_chair_is_the_model_before_issue_13_bit_for_bit() {
+    // The drive position and the suspension were added without touching
+    // the rigid rear-drive path: its chest and head a_v are the ones the
+    // model printed at commit 5626788 (`chairsim simulate --model ride
+    // --set profile=ditch|step` then), to the last bit.
+    let ditch = run(&pre_issue_13(PROFILE_DITCH));
+    let step = run(&pre_issue_13(PROFILE_STEP));
+    assert_eq!(
+        [ditch.chest_av, ditch.head_av, step.chest_av, step.head_av],
+        [
+            0.20901350344889144,
+            0.2833760264433325,
+            0.38229212938559143,
+            0.6301500779851097
+        ]
+    );
+}
+
 #[test]
 fn the_unsprung_rear_drive_chair_is_the_harsher_one_on_the_step() {
-    // The configuration the ride model had before issue 13 (rear drive,
-    // castors leading, no suspension) with the same calibrated occupant:
-    // the step is harsher than with Luo et al.'s front-drive sprung chair,
-    // and its head a_v is far outside Table 5 — the gap issue 13 closed.
-    let mut p = rigid(with_profile(PROFILE_STEP));
-    p.drive_position = DRIVE_REAR as f64;
-    let old = run(&p);
+    // The chair the ride model had before issue 13 (rear drive, castors
+    // leading, no suspension): its step is harsher than Luo et al.'s
+    // front-drive sprung chair's, and its head a_v far outside Table 5 —
+    // the gap issue 13 closed.
+    let old = run(&pre_issue_13(PROFILE_STEP));
     let new = run(&with_profile(PROFILE_STEP));
     assert!(
         old.head_av > 1.2 * new.head_av,
@@ -752,7 +789,7 @@ fn the_unsprung_rear_drive_chair_is_the_harsher_one_on_the_step() {
         old.head_av,
         new.head_av
     );
-    assert!(old.head_av / 0.2975 - 1.0 > 0.4, "{}", old.head_av);
+    assert!(old.head_av / 0.2975 - 1.0 > 1.0, "{}", old.head_av);
 }
 
 // ------------------------------------------------------------- monotonicity
