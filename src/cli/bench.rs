@@ -388,7 +388,9 @@ pub(super) fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
                 }
             )?;
         }
-        if let Some(g) = configs.get(2) {
+        // The GPU row, when there is one (not the third row whatever it is:
+        // without a GPU that is the one-at-a-time CPU row).
+        if let Some(g) = configs.iter().find(|c| c.gpu.is_some()) {
             writeln!(
                 out,
                 "gpu ({}) / all threads: {:.2}×",

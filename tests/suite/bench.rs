@@ -164,6 +164,23 @@ fn gpu_bench_table_shows_pass_and_compile_columns() {
 }
 
 #[test]
+fn a_cpu_only_bench_prints_no_gpu_ratio() {
+    // Issue 14 item 6: the text table took its third row for the GPU's, so
+    // a CPU-only bench printed "gpu (AMD EPYC) / all threads: 0.31×" from
+    // the one-at-a-time CPU row.
+    let out = bench(&["--scenarios", "2", "--repeat", "1"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("one at a time"), "{text}");
+    assert!(!text.contains("gpu ("), "{text}");
+    assert!(text.contains("all threads / single thread: "), "{text}");
+}
+
+#[test]
 fn auto_bench_says_why_the_gpu_was_not_timed() {
     // f64: the GPU engine is left out before any device is started.
     let out = bench(&[
