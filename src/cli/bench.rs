@@ -31,6 +31,10 @@ fn cpu_model() -> Option<String> {
 
 struct Config {
     label: &'static str,
+    /// Scenarios per timed run.
+    scenarios: u64,
+    /// Scenario-steps per timed run.
+    steps_per_run: u64,
     backend: &'static str,
     adapter: String,
     threads: usize,
@@ -108,34 +112,48 @@ pub(super) fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
     let precision: Precision = args.precision.into();
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let cpu = cpu_model().unwrap_or_else(|| "unknown CPU".to_string());
+    if args.skip_cpu && args.backend != Backend::Gpu {
+        return Err(chairsim::error::Error::input(
+            "chairsim bench",
+            "--skip-cpu",
+            "times the GPU engine alone, so it needs --backend gpu (allowed: --backend gpu)",
+        )
+        .into());
+    }
     let n = args.scenarios;
+    let cpu_n = args.cpu_scenarios.unwrap_or(n);
     let mut configs = Vec::new();
     let mut warnings = Vec::new();
-    let mut steps_per_run = 0;
+    let mut steps_per_run = Vec::new();
     let cpu_engine = run::Engine::cpu();
     let (gpu_engine, gpu_skipped) = bench_gpu_engine(args.backend, precision)?;
-    let mut runs = vec![
-        ("single thread", Some(1), &cpu_engine),
-        ("all threads", None, &cpu_engine),
-    ];
-    if let Some(g) = &gpu_engine {
-        runs.push(("gpu", None, g));
-    }
-    // The baseline the batch step is measured against, in the same run:
-    // the CPU engine without lanes, one scenario at a time.
     let one_at_a_time = run::Engine::cpu_one_at_a_time();
-    runs.push(("one at a time", Some(1), &one_at_a_time));
-    for (label, threads, eng) in runs {
+    let mut runs = Vec::new();
+    if !args.skip_cpu {
+        runs.push(("single thread", Some(1), &cpu_engine, cpu_n));
+        runs.push(("all threads", None, &cpu_engine, cpu_n));
+    }
+    if let Some(g) = &gpu_engine {
+        runs.push(("gpu", None, g, n));
+    }
+    if !args.skip_cpu {
+        // The baseline the batch step is measured against, in the same
+        // run: the CPU engine without lanes, one scenario at a time.
+        runs.push(("one at a time", Some(1), &one_at_a_time, cpu_n));
+    }
+    for (label, threads, eng, n) in runs {
         // Warm-up: page in code and data, spin up the pool.
         run::run_in_memory_on(&study, n.min(64), precision, threads, eng)?;
         let mut c = Config {
             label,
+            scenarios: n,
             backend: eng.backend(),
             adapter: eng.adapter().unwrap_or_else(|| cpu.clone()),
             threads: 0,
             wall_s: Vec::new(),
             scenarios_per_s: Vec::new(),
             steps_per_s: Vec::new(),
+            steps_per_run: 0,
             gpu: eng.kernel().map(|k| GpuTimes {
                 info: k.gpu().info.clone(),
                 shader_compile_s: k.compile_s(),
@@ -148,7 +166,7 @@ pub(super) fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
             let r = run::run_in_memory_on(&study, n, precision, threads, eng)?;
             let wall = r.wall_s.max(1e-12);
             c.threads = r.threads;
-            steps_per_run = r.scenario_steps;
+            c.steps_per_run = r.scenario_steps;
             c.wall_s.push(r.wall_s);
             c.scenarios_per_s.push(r.samples as f64 / wall);
             c.steps_per_s.push(r.scenario_steps as f64 / wall);
@@ -196,11 +214,19 @@ pub(super) fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
                 med * 1e3
             ));
         }
+        steps_per_run.push(c.steps_per_run);
         configs.push(c);
     }
-    let speedup = median(&configs[1].scenarios_per_s) / median(&configs[0].scenarios_per_s);
-    let baseline = configs.last().expect("the baseline run");
-    let lanes_speedup = median(&configs[0].scenarios_per_s) / median(&baseline.scenarios_per_s);
+    steps_per_run.sort_unstable();
+    steps_per_run.dedup();
+    // The ratios between rows measured in this run; none without CPU rows.
+    let row = |label: &str| configs.iter().find(|c| c.label == label);
+    let ratio = |a: &str, b: &str| -> Option<f64> {
+        Some(median(&row(a)?.scenarios_per_s) / median(&row(b)?.scenarios_per_s))
+    };
+    let speedup = ratio("all threads", "single thread");
+    let lanes_speedup = ratio("single thread", "one at a time");
+    let gpu_speedup = ratio("gpu", "all threads");
     // Counted operations per step over the first bench scenarios (the same
     // point set), and the f32 peak they are compared with.
     let flops = chairsim::bench::flops::study_step_flops(&study, n, FLOP_SCENARIOS)?;
@@ -228,6 +254,8 @@ pub(super) fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
             .map(|c| {
                 let g = c.gpu.as_ref();
                 json!({
+                    "scenarios": c.scenarios,
+                    "scenario_steps_per_run": c.steps_per_run,
                     "backend": c.backend,
                     "adapter": c.adapter,
                     "precision": precision.name(),
@@ -257,11 +285,13 @@ pub(super) fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
             "study": study.name,
             "scenarios": n,
             "repeat": args.repeat,
-            "scenario_steps_per_run": steps_per_run,
+            "cpu_scenarios": (!args.skip_cpu).then_some(cpu_n),
+            "scenario_steps_per_run": (steps_per_run.len() == 1).then(|| steps_per_run[0]),
             "machine": { "cores": cores, "cpu": cpu },
             "runs": runs,
             "speedup_all_vs_single": speedup,
             "speedup_lanes_vs_one_at_a_time": lanes_speedup,
+            "speedup_gpu_vs_all_threads": gpu_speedup,
             "flops": {
                 "note": "counted scalar operations of the model's source (chairsim::bench::flops::Counted), not hardware counters",
                 "scenarios_counted": flops.scenarios,
@@ -280,13 +310,16 @@ pub(super) fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
         serde_json::to_writer_pretty(&mut out, &v)?;
         writeln!(out)?;
     } else {
+        let sizes = if steps_per_run.len() == 1 {
+            format!("{n} scenarios, {} steps per run", steps_per_run[0])
+        } else {
+            format!("gpu {n} scenarios, cpu {cpu_n} scenarios per run")
+        };
         writeln!(
             out,
-            "chairsim {} bench: {} ({} scenarios, {} steps per run), cpu {}, {} timed runs each",
+            "chairsim {} bench: {} ({sizes}), {}, {} timed runs each",
             env!("CARGO_PKG_VERSION"),
             study.name,
-            n,
-            steps_per_run,
             precision.name(),
             args.repeat
         )?;
@@ -338,12 +371,16 @@ pub(super) fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
                 compile,
             )?;
         }
-        writeln!(out, "all threads / single thread: {speedup:.2}×")?;
-        writeln!(
-            out,
-            "single thread / one at a time (batch step, {} lanes, against one scenario at a time, 1 thread each): {lanes_speedup:.2}×",
-            chairsim::models::crash::BATCH_LANES
-        )?;
+        if let Some(x) = speedup {
+            writeln!(out, "all threads / single thread: {x:.2}×")?;
+        }
+        if let Some(x) = lanes_speedup {
+            writeln!(
+                out,
+                "single thread / one at a time (batch step, {} lanes, against one scenario at a time, 1 thread each): {x:.2}×",
+                chairsim::models::crash::BATCH_LANES
+            )?;
+        }
         let f = &flops.step;
         writeln!(
             out,
@@ -388,15 +425,11 @@ pub(super) fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
                 }
             )?;
         }
-        // The GPU row, when there is one (not the third row whatever it is:
-        // without a GPU that is the one-at-a-time CPU row).
-        if let Some(g) = configs.iter().find(|c| c.gpu.is_some()) {
-            writeln!(
-                out,
-                "gpu ({}) / all threads: {:.2}×",
-                g.adapter,
-                median(&g.scenarios_per_s) / median(&configs[1].scenarios_per_s)
-            )?;
+        // From the GPU row, when there is one and a CPU row to compare
+        // (not the third row whatever it is: without a GPU that is the
+        // one-at-a-time CPU row).
+        if let (Some(g), Some(x)) = (row("gpu"), gpu_speedup) {
+            writeln!(out, "gpu ({}) / all threads: {x:.2}×", g.adapter)?;
         }
         for c in &configs {
             let Some(g) = &c.gpu else { continue };

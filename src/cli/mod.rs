@@ -232,9 +232,17 @@ pub struct BenchArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
-    /// Scenarios per timed run.
+    /// Scenarios per timed run (of the GPU engine, and of the CPU rows
+    /// unless --cpu-scenarios sets theirs).
     #[arg(long, value_name = "N", default_value_t = 256, value_parser = clap::value_parser!(u64).range(1..=1 << 20))]
     pub scenarios: u64,
+    /// Scenarios per timed run of the CPU rows (default: --scenarios), so
+    /// a GPU-sized run need not take minutes of CPU rows.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1 << 20))]
+    pub cpu_scenarios: Option<u64>,
+    /// Time the GPU engine alone: no CPU rows (needs --backend gpu).
+    #[arg(long, requires = "backend")]
+    pub skip_cpu: bool,
     /// Timed runs per configuration (after one warm-up run).
     #[arg(long, value_name = "R", default_value_t = 3, value_parser = count_parser())]
     pub repeat: usize,

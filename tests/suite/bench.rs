@@ -181,6 +181,62 @@ fn a_cpu_only_bench_prints_no_gpu_ratio() {
 }
 
 #[test]
+fn skip_cpu_times_the_gpu_alone_and_cpu_rows_keep_their_own_size() {
+    // Issue 14 item 2: a GPU-sized run without minutes of CPU rows.
+    let gpu = [
+        "--backend",
+        "gpu",
+        "--precision",
+        "f32",
+        "--repeat",
+        "1",
+        "--json",
+    ];
+    let Some(out) = gpu_bench(&[&gpu[..], &["--skip-cpu", "--scenarios", "8"]].concat()) else {
+        return;
+    };
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 1, "{v}");
+    assert_eq!(runs[0]["config"], "gpu");
+    assert_eq!(runs[0]["scenarios"], 8);
+    assert!(v["speedup_all_vs_single"].is_null() && v["speedup_gpu_vs_all_threads"].is_null());
+    assert!(v["cpu_scenarios"].is_null());
+
+    // CPU rows at their own size beside the GPU's, and the ratio between them.
+    let Some(out) = gpu_bench(&[&gpu[..], &["--scenarios", "16", "--cpu-scenarios", "4"]].concat())
+    else {
+        return;
+    };
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let sizes: Vec<(String, u64)> = v["runs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            (
+                r["config"].as_str().unwrap().to_string(),
+                r["scenarios"].as_u64().unwrap(),
+            )
+        })
+        .collect();
+    for (config, n) in &sizes {
+        assert_eq!(*n, if config == "gpu" { 16 } else { 4 }, "{sizes:?}");
+    }
+    assert_eq!(sizes.len(), 4);
+    assert!(
+        v["scenario_steps_per_run"].is_null(),
+        "two sizes: per run only"
+    );
+    assert!(f64_of(&v["speedup_gpu_vs_all_threads"], "gpu ratio") > 0.0);
+
+    // Without the GPU engine there is nothing left to time.
+    let out = bench(&["--skip-cpu", "--backend", "cpu"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--skip-cpu"));
+}
+
+#[test]
 fn auto_bench_says_why_the_gpu_was_not_timed() {
     // f64: the GPU engine is left out before any device is started.
     let out = bench(&[
