@@ -1074,6 +1074,11 @@ fn histogram_of(title: &str, x_label: &str, hist: &Histogram) -> Result<String> 
 /// Horizontal bars 0–1 with interval whiskers.
 fn probability_svg(items: &[(String, f64, f64, f64)]) -> Result<String> {
     let n = items.len() as i32;
+    // Rows y = 0 … n − 1 on a segmented axis over 0..top: one event alone
+    // needs a second (empty) segment, as 0..0 has no extent and maps every
+    // bar to a negative height (issue 15: the ride reports' lift-off chart
+    // drew `<rect … height="-12">`).
+    let top = (n - 1).max(1);
     let height = 70 + 34 * items.len() as u32;
     let mut svg = String::new();
     {
@@ -1083,7 +1088,7 @@ fn probability_svg(items: &[(String, f64, f64, f64)]) -> Result<String> {
             .margin(12)
             .x_label_area_size(36)
             .y_label_area_size(80)
-            .build_cartesian_2d(0.0..1.0, (0..n - 1).into_segmented())
+            .build_cartesian_2d(0.0..1.0, (0..top).into_segmented())
             .map_err(draw_err)?;
         let names: Vec<String> = items.iter().map(|i| i.0.clone()).collect();
         let label = |v: &SegmentValue<i32>| match v {
@@ -1502,6 +1507,22 @@ mod tests {
         assert_eq!(tick(2.0), "2");
         assert_eq!(esc("a<b & \"c\""), "a&lt;b &amp; &quot;c&quot;");
         assert!((-0.5..0.5).contains(&jitter(3)));
+    }
+
+    #[test]
+    fn a_single_event_gets_its_bar() {
+        for n in 1..4 {
+            let items: Vec<_> = (0..n)
+                .map(|k| (format!("event {k}"), 0.3, 0.2, 0.4))
+                .collect();
+            let svg = probability_svg(&items).unwrap();
+            assert!(!svg.contains("height=\"-"), "{n} events: {svg}");
+            let bars = svg.matches("opacity=\"0.7\"").count();
+            assert_eq!(bars, n, "{n} events");
+            for k in 0..n {
+                assert!(svg.contains(&format!("event {k}")), "{n}: label {k}");
+            }
+        }
     }
 
     #[test]

@@ -487,7 +487,20 @@ impl Proportion {
         let denom = 1.0 + z2 / n;
         let centre = (p + z2 / (2.0 * n)) / denom;
         let half = z * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt() / denom;
-        ((centre - half).max(0.0), (centre + half).min(1.0))
+        // At k = 0 (k = n) the lower (upper) bound is exactly 0 (1): centre
+        // and half are then equal in exact arithmetic, and their rounded
+        // difference would print as 1e-19 rather than 0.
+        let lo = if self.successes == 0 {
+            0.0
+        } else {
+            (centre - half).max(0.0)
+        };
+        let hi = if self.successes >= self.n {
+            1.0
+        } else {
+            (centre + half).min(1.0)
+        };
+        (lo, hi)
     }
 }
 
@@ -1266,6 +1279,18 @@ mod tests {
         .wilson_interval(1.96);
         assert!((all.0 - 0.7225).abs() < 5e-5 && all.1 == 1.0);
         assert_eq!(Proportion::default().wilson_interval(1.96), (0.0, 1.0));
+    }
+
+    #[test]
+    fn wilson_bounds_are_exactly_0_and_1_at_no_and_every_success() {
+        // Before: k = 0 of n = 64 gave a lower bound of 1.084e-19, which the
+        // reports printed.
+        for n in 1..=5000u64 {
+            let none = Proportion { successes: 0, n }.wilson_interval(1.96);
+            let all = Proportion { successes: n, n }.wilson_interval(1.96);
+            assert_eq!((none.0, all.1), (0.0, 1.0), "n = {n}");
+            assert!(none.1 > 0.0 && none.1 < 1.0 && all.0 > 0.0 && all.0 < 1.0);
+        }
     }
 
     #[test]
