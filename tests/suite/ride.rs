@@ -168,6 +168,23 @@ fn static_equilibrium_on_flat_ground_nothing_moves_and_deflections_are_weight_ov
 
 // ---------------------------------------------------------- a natural mode
 
+/// The frame's heave frequency, Hz, from the upward zero crossings of
+/// z − z₀ over the run from `st` (linearly interpolated), and the number
+/// of whole periods it spans.
+fn heave_frequency(s: &RideSetup<f64>, mut st: RideState<f64>) -> (usize, f64) {
+    let z0 = s.q0[Q_Z];
+    let (mut prev, mut crossings) = (st.q[Q_Z] - z0, Vec::new());
+    integrate(s, &mut st, s.steps, |i, st| {
+        let now = st.q[Q_Z] - z0;
+        if prev < 0.0 && now >= 0.0 {
+            crossings.push((i as f64 + 1.0 - now / (now - prev)) * s.dt);
+        }
+        prev = now;
+    });
+    let n = crossings.len() - 1;
+    (n, n as f64 / (crossings[n] - crossings[0]))
+}
+
 #[test]
 fn single_wheel_bounce_frequency_is_sqrt_k_over_m() {
     let mut p = rigid(flat(1.0));
@@ -189,17 +206,7 @@ fn single_wheel_bounce_frequency_is_sqrt_k_over_m() {
 
     let mut st = RideState::initial(&s);
     st.q[Q_Z] += 0.002; // less than the 11 mm static sag: stays in contact
-    let z0 = s.q0[Q_Z];
-    let (mut prev, mut crossings) = (st.q[Q_Z] - z0, Vec::new());
-    integrate(&s, &mut st, s.steps, |i, st| {
-        let now = st.q[Q_Z] - z0;
-        if prev < 0.0 && now >= 0.0 {
-            crossings.push((i as f64 + 1.0 - now / (now - prev)) * s.dt);
-        }
-        prev = now;
-    });
-    let n = crossings.len() - 1;
-    let f = n as f64 / (crossings[n] - crossings[0]);
+    let (n, f) = heave_frequency(&s, st);
     let expect = (k / m).sqrt() / (2.0 * std::f64::consts::PI);
     assert!(
         n >= 3 && (f / expect - 1.0).abs() < 1e-4,
@@ -477,17 +484,7 @@ fn the_sprung_mass_bounces_at_the_set_suspension_frequency() {
         s.finalize(&t);
         let mut st = RideState::initial(&s);
         st.v[Q_Z] = 0.02; // 1 mm: inside the travel
-        let z0 = s.q0[Q_Z];
-        let (mut prev, mut crossings) = (0.0, Vec::new());
-        integrate(&s, &mut st, s.steps, |i, st| {
-            let now = st.q[Q_Z] - z0;
-            if prev < 0.0 && now >= 0.0 {
-                crossings.push((i as f64 + 1.0 - now / (now - prev)) * s.dt);
-            }
-            prev = now;
-        });
-        let n = crossings.len() - 1;
-        let f = n as f64 / (crossings[n] - crossings[0]);
+        let (n, f) = heave_frequency(&s, st);
         // The tyres in series lower each corner's rate by the factor
         // k_t/(k_w + k_t), the frequency by about half of k_w/k_t; the
         // wheels' 0.4 kg lower it further by far less. Bound: k_w/k_t.
