@@ -427,6 +427,18 @@ fn bad_inputs_exit_2_name_file_and_field_and_leave_nothing() {
             ],
         },
         Bad {
+            what: "a ride parameter renamed in issue 13",
+            study: "[study]\nname = \"r\"\nmodel = \"ride\"\nsamples = 2\n\n[fixed]\nrear_wheel_radius_m = 0.2\n"
+                .to_string(),
+            files: &[],
+            expect: &[
+                "bad.toml",
+                "field `fixed.rear_wheel_radius_m`",
+                "renamed `drive_wheel_radius_m`",
+                "`drive_position`",
+            ],
+        },
+        Bad {
             what: "bad sampler name",
             study: tiny_study(8, 0).replace("\"sobol\"", "\"sobel\""),
             files: &[],
