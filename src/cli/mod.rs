@@ -64,6 +64,12 @@ pub enum Command {
     /// `valid` is the hard range (a study outside it is rejected); `typical`
     /// is the range a study would normally sample.
     Params(ParamsArgs),
+    /// List every model output: name, unit, kind, meaning.
+    ///
+    /// The columns of scenarios.csv, the names `outputs` and
+    /// `rank_outputs` accept, and which of them the summaries show first
+    /// (`headline`) and a ranking study ranks by default (`ranked`).
+    Outputs(ParamsArgs),
     /// Measure engine throughput on the built-in rail reference study.
     ///
     /// Times the CPU engine on one thread and on all threads, and with
@@ -283,6 +289,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Merge(a) => merge_cmd(a),
         Command::Simulate(a) => simulate_cmd(a),
         Command::Params(a) => params_cmd(a),
+        Command::Outputs(a) => outputs_cmd(a),
         Command::Bench(a) => bench::bench_cmd(a),
         Command::Comfort(a) => comfort::run(a),
         Command::Sa(a) => sa::run(a),
@@ -818,6 +825,101 @@ fn params_cmd(args: ParamsArgs) -> Result<ExitCode> {
         out.write_all(line(head).as_bytes())?;
         for r in &rows {
             out.write_all(line([&r[0], &r[1], &r[2], &r[3], &r[4], &r[5]]).as_bytes())?;
+        }
+    }
+    out.flush()?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `chairsim outputs`: the output registry as `params` shows the inputs.
+fn outputs_cmd(args: ParamsArgs) -> Result<ExitCode> {
+    let kind = match args.model {
+        ModelArg::Crash => chairsim::study::ModelKind::Crash,
+        ModelArg::Ride => chairsim::study::ModelKind::Ride,
+    };
+    let specs = kind.outputs();
+    let kind_text = |o: &chairsim::registry::OutputSpec| match o.kind {
+        chairsim::registry::OutputKind::Real => "real".to_string(),
+        chairsim::registry::OutputKind::Bool => "bool".to_string(),
+        chairsim::registry::OutputKind::Label(_) => "label".to_string(),
+    };
+    let headline = |o: &chairsim::registry::OutputSpec| match o.headline.show {
+        chairsim::registry::Show::No => None,
+        chairsim::registry::Show::Quantiles(_) => Some("quantiles"),
+        chairsim::registry::Show::Probability(_) => Some("probability"),
+    };
+    let mut out = std::io::stdout().lock();
+    if args.json {
+        let list: Vec<Value> = specs
+            .iter()
+            .map(|o| {
+                let mut v = json!({
+                    "name": o.name,
+                    "unit": o.unit,
+                    "doc": o.doc,
+                    "headline": headline(o),
+                    "ranked_by_default": o.headline.rank.is_some(),
+                    "defined_when": o.defined_when,
+                });
+                let m = v.as_object_mut().expect("object");
+                match o.kind {
+                    chairsim::registry::OutputKind::Real => {
+                        m.insert("kind".into(), "real".into());
+                    }
+                    chairsim::registry::OutputKind::Bool => {
+                        m.insert("kind".into(), "bool".into());
+                    }
+                    chairsim::registry::OutputKind::Label(values) => {
+                        m.insert("kind".into(), "label".into());
+                        m.insert("values".into(), values.to_vec().into());
+                    }
+                }
+                v
+            })
+            .collect();
+        serde_json::to_writer_pretty(&mut out, &list)?;
+        writeln!(out)?;
+    } else {
+        let rows: Vec<[String; 5]> = specs
+            .iter()
+            .map(|o| {
+                let mut role = headline(o).unwrap_or("-").to_string();
+                if o.headline.rank.is_some() {
+                    role.push_str(", ranked");
+                }
+                let mut doc = o.doc.to_string();
+                if let chairsim::registry::OutputKind::Label(values) = o.kind {
+                    doc.push_str(&format!(" One of: {}.", values.join(", ")));
+                }
+                [
+                    o.name.to_string(),
+                    o.unit.to_string(),
+                    kind_text(o),
+                    role,
+                    doc,
+                ]
+            })
+            .collect();
+        let head = ["name", "unit", "kind", "headline", "meaning"];
+        let mut width = head.map(|h| h.chars().count());
+        for r in &rows {
+            for (w, c) in width.iter_mut().zip(r.iter()).take(4) {
+                *w = (*w).max(c.chars().count());
+            }
+        }
+        let line = |cells: [&str; 5]| {
+            let mut s = String::new();
+            for (i, c) in cells.iter().enumerate().take(4) {
+                s.push_str(c);
+                s.push_str(&" ".repeat(width[i] - c.chars().count() + 2));
+            }
+            s.push_str(cells[4]);
+            s.push('\n');
+            s
+        };
+        out.write_all(line(head).as_bytes())?;
+        for r in &rows {
+            out.write_all(line([&r[0], &r[1], &r[2], &r[3], &r[4]]).as_bytes())?;
         }
     }
     out.flush()?;

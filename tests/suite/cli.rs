@@ -943,3 +943,42 @@ fn an_obstacle_law_without_an_obstacle_is_a_warning() {
         .success()
         .stderr(predicate::str::is_empty());
 }
+
+#[test]
+fn outputs_lists_every_output_with_unit_kind_and_meaning() {
+    // Issue 15 item 6: the outputs as `params` lists the inputs.
+    for (model, registry) in [
+        ("crash", chairsim::models::crash::CRASH_OUTPUTS),
+        ("ride", chairsim::models::ride::RIDE_OUTPUTS),
+    ] {
+        let sb = Sandbox::new();
+        let out = sb
+            .cmd()
+            .args(["outputs", "--model", model, "--json"])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let list: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let list = list.as_array().unwrap();
+        assert_eq!(list.len(), registry.len(), "{model}");
+        for (o, spec) in list.iter().zip(registry) {
+            assert_eq!(o["name"], spec.name);
+            assert_eq!(o["unit"], spec.unit);
+            assert!(!o["doc"].as_str().unwrap().is_empty());
+            assert!(["real", "bool", "label"].contains(&o["kind"].as_str().unwrap()));
+        }
+        let text = sb
+            .cmd()
+            .args(["outputs", "--model", model])
+            .output()
+            .unwrap();
+        assert!(text.status.success());
+        let text = String::from_utf8(text.stdout).unwrap();
+        assert!(text.starts_with("name"), "{text}");
+        assert_eq!(text.lines().count(), registry.len() + 1, "{model}");
+    }
+}

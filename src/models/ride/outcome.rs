@@ -103,7 +103,7 @@ output_registry! {
         "A wheel left the ground during the run."
         => Headline::probability(1);
     status: OutputKind::Label(RIDE_STATUSES), "label",
-        "\"ok\", or why the scenario failed (\"nonfinite\", \"unstable\", \"no_profile\").";
+        "\"ok\", or why the scenario failed: \"nonfinite\", \"unstable\" (left the small-angle model's reach, or cannot stand: an unstable static equilibrium, a CG outside the wheelbase), \"no_profile\" (profile = \"file\" without a table), \"step_too_long\" (dt_ms too long for the wheel hop).";
 }
 
 /// Looks a ride output up by name.
