@@ -805,30 +805,37 @@ fn params_cmd(args: ParamsArgs) -> Result<ExitCode> {
             })
             .collect();
         let head = ["name", "unit", "default", "typical", "valid", "meaning"];
-        let mut width = head.map(|h| h.chars().count());
-        for r in &rows {
-            for (w, c) in width.iter_mut().zip(r.iter()).take(5) {
-                *w = (*w).max(c.chars().count());
-            }
-        }
-        let line = |cells: [&str; 6]| {
-            let mut s = String::new();
-            for (i, c) in cells.iter().enumerate().take(5) {
-                let pad = width[i] - c.chars().count();
-                s.push_str(c);
-                s.push_str(&" ".repeat(pad + 2));
-            }
-            s.push_str(cells[5]);
-            s.push('\n');
-            s
-        };
-        out.write_all(line(head).as_bytes())?;
-        for r in &rows {
-            out.write_all(line([&r[0], &r[1], &r[2], &r[3], &r[4], &r[5]]).as_bytes())?;
-        }
+        out.write_all(aligned_table(head, &rows).as_bytes())?;
     }
     out.flush()?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// A plain-text table: every column but the last padded to its widest
+/// cell (two spaces after it), the last (the meaning) left free, the
+/// header line first.
+fn aligned_table<const N: usize>(head: [&str; N], rows: &[[String; N]]) -> String {
+    let mut width = head.map(|h| h.chars().count());
+    for r in rows {
+        for (w, c) in width.iter_mut().zip(r.iter()).take(N - 1) {
+            *w = (*w).max(c.chars().count());
+        }
+    }
+    let mut text = String::new();
+    let mut line = |cells: [&str; N]| {
+        for (i, c) in cells.iter().enumerate() {
+            text.push_str(c);
+            if i + 1 < N {
+                text.push_str(&" ".repeat(width[i] - c.chars().count() + 2));
+            }
+        }
+        text.push('\n');
+    };
+    line(head);
+    for r in rows {
+        line(r.each_ref().map(|c| c.as_str()));
+    }
+    text
 }
 
 /// `chairsim outputs`: the output registry as `params` shows the inputs.
@@ -901,26 +908,7 @@ fn outputs_cmd(args: ParamsArgs) -> Result<ExitCode> {
             })
             .collect();
         let head = ["name", "unit", "kind", "headline", "meaning"];
-        let mut width = head.map(|h| h.chars().count());
-        for r in &rows {
-            for (w, c) in width.iter_mut().zip(r.iter()).take(4) {
-                *w = (*w).max(c.chars().count());
-            }
-        }
-        let line = |cells: [&str; 5]| {
-            let mut s = String::new();
-            for (i, c) in cells.iter().enumerate().take(4) {
-                s.push_str(c);
-                s.push_str(&" ".repeat(width[i] - c.chars().count() + 2));
-            }
-            s.push_str(cells[4]);
-            s.push('\n');
-            s
-        };
-        out.write_all(line(head).as_bytes())?;
-        for r in &rows {
-            out.write_all(line([&r[0], &r[1], &r[2], &r[3], &r[4]]).as_bytes())?;
-        }
+        out.write_all(aligned_table(head, &rows).as_bytes())?;
     }
     out.flush()?;
     Ok(ExitCode::SUCCESS)
