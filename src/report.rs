@@ -40,8 +40,11 @@ use crate::study::{ModelKind, Study};
 pub struct ReportInput<'a> {
     /// The run's summary.json.
     pub summary: &'a Value,
-    /// The run's scenarios.csv (possibly still a temporary file).
-    pub scenarios: &'a Path,
+    /// The run's scenarios.csv or scenarios.parquet (possibly still a
+    /// temporary file); `None` for a run that wrote neither
+    /// (`--format none`): the report then has its tables but no histograms
+    /// or scatter plots.
+    pub scenarios: Option<&'a Path>,
     /// The varied parameters (labels of choice factors).
     pub space: &'a Space,
     /// The ranking, if the run is ranked.
@@ -68,9 +71,13 @@ pub fn write_report_into(dir: &Path, into: &Path, ranking: Option<&Ranking>) -> 
         )
     })?;
     let info = RunInfo::from_json(&summary_path.display().to_string(), &summary)?;
+    let rows = ["scenarios.csv", crate::run::parquet::FILE]
+        .into_iter()
+        .map(|name| dir.join(name))
+        .find(|p| p.exists());
     let html = render(&ReportInput {
         summary: &summary,
-        scenarios: &dir.join("scenarios.csv"),
+        scenarios: rows.as_deref(),
         space: &info.space,
         ranking,
     })?;
@@ -132,7 +139,7 @@ pub fn run_ranking_with_report(
     let run = ranking::run_ranking(study, opts, progress, &|f: &Finished<'_>| {
         let html = render(&ReportInput {
             summary: f.summary,
-            scenarios: f.scenarios,
+            scenarios: Some(f.scenarios),
             space: f.space,
             ranking: Some(f.ranking),
         })?;
@@ -256,29 +263,269 @@ fn min_max(values: impl Iterator<Item = f64>) -> (f64, f64) {
         })
 }
 
-/// Reads the factor and output columns of `path` over its ok rows.
-fn read_columns(path: &Path, space: &Space, outputs: &[String]) -> Result<Columns> {
-    let csv_err = |e: csv::Error| Error::Csv {
-        path: path.to_path_buf(),
-        source: e,
-    };
-    let open = || -> Result<csv::Reader<std::io::BufReader<std::fs::File>>> {
+/// A run's per-scenario file, scenarios.csv or scenarios.parquet, read
+/// row by row as the report wants it.
+enum RowFile<'a> {
+    Csv(&'a Path),
+    Parquet(&'a Path),
+}
+
+/// A column the report reads: its position in the file, its name and, for
+/// a choice factor, its labels (the value is the label's index).
+type Wanted = (usize, String, Option<Vec<String>>);
+
+impl RowFile<'_> {
+    fn path(&self) -> &Path {
+        match self {
+            RowFile::Csv(p) | RowFile::Parquet(p) => p,
+        }
+    }
+
+    fn parquet_error(&self, e: impl std::fmt::Display) -> Error {
+        Error::input(
+            self.path().display().to_string(),
+            "scenarios.parquet",
+            format!("not a readable Parquet file: {e}"),
+        )
+    }
+
+    fn csv_reader(path: &Path) -> Result<csv::Reader<std::io::BufReader<std::fs::File>>> {
         let file = std::fs::File::open(path).map_err(|e| Error::unreadable(path, e))?;
         Ok(csv::ReaderBuilder::new()
             .has_headers(true)
             .from_reader(std::io::BufReader::with_capacity(1 << 20, file)))
+    }
+
+    fn parquet_reader(
+        &self,
+        columns: &[usize],
+    ) -> Result<parquet::arrow::arrow_reader::ParquetRecordBatchReader> {
+        use parquet::arrow::ProjectionMask;
+        use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+        let path = self.path();
+        let file = std::fs::File::open(path).map_err(|e| Error::unreadable(path, e))?;
+        let b =
+            ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| self.parquet_error(e))?;
+        let mask = ProjectionMask::roots(b.parquet_schema(), columns.iter().copied());
+        b.with_projection(mask)
+            .with_batch_size(8192)
+            .build()
+            .map_err(|e| self.parquet_error(e))
+    }
+
+    /// The column names.
+    fn header(&self) -> Result<Vec<String>> {
+        match self {
+            RowFile::Csv(path) => {
+                let mut r = Self::csv_reader(path)?;
+                Ok(r.headers()
+                    .map_err(|e| csv_error(path, e))?
+                    .iter()
+                    .map(|h| h.trim().to_string())
+                    .collect())
+            }
+            RowFile::Parquet(path) => {
+                use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+                let file = std::fs::File::open(path).map_err(|e| Error::unreadable(path, e))?;
+                let b = ParquetRecordBatchReaderBuilder::try_new(file)
+                    .map_err(|e| self.parquet_error(e))?;
+                Ok(b.schema()
+                    .fields()
+                    .iter()
+                    .map(|f| f.name().clone())
+                    .collect())
+            }
+        }
+    }
+
+    /// One pass over the rows: `each(ok_row, values)` for the rows whose
+    /// `status` (column `status`, if any) is ok, with the `wanted` columns'
+    /// values as f32 (NaN where missing or not a number); returns the row
+    /// count.
+    fn scan(
+        &self,
+        status: Option<usize>,
+        wanted: &[Wanted],
+        each: &mut dyn FnMut(usize, &[f64]),
+    ) -> Result<usize> {
+        let mut rows = 0;
+        let mut ok = 0;
+        let mut vals = vec![0.0; wanted.len()];
+        let label_value = |labels: &[String], cell: &str| {
+            labels
+                .iter()
+                .position(|x| x == cell)
+                .map_or(f64::NAN, |p| p as f64)
+        };
+        match self {
+            RowFile::Csv(path) => {
+                let mut r = Self::csv_reader(path)?;
+                r.headers().map_err(|e| csv_error(path, e))?;
+                let mut rec = csv::StringRecord::new();
+                while r.read_record(&mut rec).map_err(|e| csv_error(path, e))? {
+                    rows += 1;
+                    if status.is_some_and(|s| rec.get(s).map(str::trim) != Some("ok")) {
+                        continue;
+                    }
+                    for ((i, _, labels), v) in wanted.iter().zip(vals.iter_mut()) {
+                        let cell = rec.get(*i).unwrap_or("").trim();
+                        let x = match labels {
+                            Some(l) => label_value(l, cell),
+                            None => match cell {
+                                "true" => 1.0,
+                                "false" => 0.0,
+                                _ => cell.parse::<f64>().unwrap_or(f64::NAN),
+                            },
+                        };
+                        *v = f64::from(x as f32);
+                    }
+                    each(ok, &vals);
+                    ok += 1;
+                }
+            }
+            RowFile::Parquet(_) => {
+                use arrow_array::cast::AsArray as _;
+                use arrow_array::{Array, ArrayRef};
+                use arrow_schema::DataType;
+                // The projection keeps the file's column order: find each
+                // wanted column (and status) in the batch by name.
+                let mut columns: Vec<usize> = wanted.iter().map(|w| w.0).collect();
+                columns.extend(status);
+                let reader = self.parquet_reader(&columns)?;
+                // A column as f64 values per row (NaN for null or a label
+                // not in `labels`).
+                let values = |a: &ArrayRef, labels: Option<&Vec<String>>| -> Result<Vec<f64>> {
+                    let n = a.len();
+                    let v: Vec<f64> = match a.data_type() {
+                        DataType::Float64 => {
+                            let a = a.as_primitive::<arrow_array::types::Float64Type>();
+                            (0..n)
+                                .map(|i| if a.is_null(i) { f64::NAN } else { a.value(i) })
+                                .collect()
+                        }
+                        DataType::Float32 => {
+                            let a = a.as_primitive::<arrow_array::types::Float32Type>();
+                            (0..n)
+                                .map(|i| {
+                                    if a.is_null(i) {
+                                        f64::NAN
+                                    } else {
+                                        f64::from(a.value(i))
+                                    }
+                                })
+                                .collect()
+                        }
+                        DataType::UInt64 => {
+                            let a = a.as_primitive::<arrow_array::types::UInt64Type>();
+                            (0..n)
+                                .map(|i| {
+                                    if a.is_null(i) {
+                                        f64::NAN
+                                    } else {
+                                        a.value(i) as f64
+                                    }
+                                })
+                                .collect()
+                        }
+                        DataType::Boolean => {
+                            let a = a.as_boolean();
+                            (0..n)
+                                .map(|i| match (a.is_null(i), a.value(i)) {
+                                    (true, _) => f64::NAN,
+                                    (false, b) => f64::from(u8::from(b)),
+                                })
+                                .collect()
+                        }
+                        DataType::Utf8 => {
+                            let a = a.as_string::<i32>();
+                            (0..n)
+                                .map(|i| match (a.is_null(i), labels) {
+                                    (true, _) => f64::NAN,
+                                    (false, Some(l)) => label_value(l, a.value(i)),
+                                    (false, None) => a.value(i).parse().unwrap_or(f64::NAN),
+                                })
+                                .collect()
+                        }
+                        other => {
+                            return Err(self.parquet_error(format!(
+                                "a column of type {other}, which chairsim does not write"
+                            )));
+                        }
+                    };
+                    Ok(v)
+                };
+                for batch in reader {
+                    let batch = batch.map_err(|e| self.parquet_error(e))?;
+                    let column = |name: &str| {
+                        batch
+                            .column_by_name(name)
+                            .ok_or_else(|| self.parquet_error(format!("no column `{name}`")))
+                    };
+                    let is_ok: Option<Vec<bool>> = match status {
+                        Some(_) => {
+                            let a = column("status")?;
+                            let a = a.as_string_opt::<i32>().ok_or_else(|| {
+                                self.parquet_error("column `status` is not a string column")
+                            })?;
+                            Some(
+                                (0..a.len())
+                                    .map(|i| a.is_valid(i) && a.value(i) == "ok")
+                                    .collect(),
+                            )
+                        }
+                        None => None,
+                    };
+                    let cols: Vec<Vec<f64>> = wanted
+                        .iter()
+                        .map(|(_, name, labels)| values(column(name)?, labels.as_ref()))
+                        .collect::<Result<_>>()?;
+                    for r in 0..batch.num_rows() {
+                        rows += 1;
+                        if is_ok.as_ref().is_some_and(|o| !o[r]) {
+                            continue;
+                        }
+                        for (c, v) in cols.iter().zip(vals.iter_mut()) {
+                            *v = f64::from(c[r] as f32);
+                        }
+                        each(ok, &vals);
+                        ok += 1;
+                    }
+                }
+            }
+        }
+        Ok(rows)
+    }
+}
+
+fn csv_error(path: &Path, e: csv::Error) -> Error {
+    Error::Csv {
+        path: path.to_path_buf(),
+        source: e,
+    }
+}
+
+/// Reads the factor and output columns of the per-scenario file `path`
+/// (scenarios.csv or, by its extension, scenarios.parquet) over its ok
+/// rows; no columns without one (a `--format none` run).
+fn read_columns(path: Option<&Path>, space: &Space, outputs: &[String]) -> Result<Columns> {
+    let Some(path) = path else {
+        return Ok(Columns {
+            names: Vec::new(),
+            hists: Vec::new(),
+            samples: Vec::new(),
+            sample_rows: Vec::new(),
+            rows: 0,
+        });
     };
-    let mut r = open()?;
-    let head: Vec<String> = r
-        .headers()
-        .map_err(csv_err)?
-        .iter()
-        .map(|h| h.trim().to_string())
-        .collect();
+    let file = if path.extension().is_some_and(|e| e == "parquet") {
+        RowFile::Parquet(path)
+    } else {
+        RowFile::Csv(path)
+    };
+    let head = file.header()?;
     crate::limits::repeated_column(&path.display().to_string(), &head)?;
     let status = head.iter().position(|h| h == "status");
-    // (header index, name, labels)
-    let mut wanted: Vec<(usize, String, Option<Vec<String>>)> = Vec::new();
+    let mut wanted: Vec<Wanted> = Vec::new();
     for f in &space.factors {
         if let Some(i) = head.iter().position(|h| *h == f.name) {
             let labels = match &f.dist {
@@ -293,42 +540,10 @@ fn read_columns(path: &Path, space: &Space, outputs: &[String]) -> Result<Column
             wanted.push((i, o.clone(), None));
         }
     }
-    // One pass over the file: `each(ok_row, values)` for the ok rows;
-    // returns the row count.
-    let scan = |r: &mut csv::Reader<_>, each: &mut dyn FnMut(usize, &[f64])| -> Result<usize> {
-        let mut rows = 0;
-        let mut ok = 0;
-        let mut vals = vec![0.0; wanted.len()];
-        let mut rec = csv::StringRecord::new();
-        while r.read_record(&mut rec).map_err(csv_err)? {
-            rows += 1;
-            if status.is_some_and(|s| rec.get(s).map(str::trim) != Some("ok")) {
-                continue;
-            }
-            for ((i, _, labels), v) in wanted.iter().zip(vals.iter_mut()) {
-                let cell = rec.get(*i).unwrap_or("").trim();
-                let x = match labels {
-                    Some(l) => l
-                        .iter()
-                        .position(|x| x == cell)
-                        .map_or(f64::NAN, |p| p as f64),
-                    None => match cell {
-                        "true" => 1.0,
-                        "false" => 0.0,
-                        _ => cell.parse::<f64>().unwrap_or(f64::NAN),
-                    },
-                };
-                *v = f64::from(x as f32);
-            }
-            each(ok, &vals);
-            ok += 1;
-        }
-        Ok(rows)
-    };
     // Pass 1: each column's range and the ok rows.
     let mut range = vec![(f64::INFINITY, f64::NEG_INFINITY); wanted.len()];
     let mut ok_rows: usize = 0;
-    let rows = scan(&mut r, &mut |_, vals| {
+    let rows = file.scan(status, &wanted, &mut |_, vals| {
         ok_rows += 1;
         for (m, &v) in range.iter_mut().zip(vals) {
             *m = min_max([m.0, m.1, v].into_iter());
@@ -342,9 +557,7 @@ fn read_columns(path: &Path, space: &Space, outputs: &[String]) -> Result<Column
         .collect();
     let mut samples = vec![Vec::new(); wanted.len()];
     let mut sample_rows = Vec::new();
-    let mut r = open()?;
-    r.headers().map_err(csv_err)?;
-    scan(&mut r, &mut |i, vals| {
+    file.scan(status, &wanted, &mut |i, vals| {
         for (h, &v) in hists.iter_mut().zip(vals) {
             h.add(v);
         }
@@ -694,6 +907,9 @@ fn distribution_section(
     if real.is_empty() {
         h.push_str("<p class=\"note\">No real-valued output in this run.</p>\n");
         return Ok(());
+    }
+    if cols.names.is_empty() {
+        h.push_str("<p class=\"note\">This run wrote no per-scenario file (<code>--format none</code>): the table is from summary.json; histograms need the rows of a <code>csv</code> or <code>parquet</code> run.</p>\n");
     }
     h.push_str("<table><tr><th>output</th><th>unit</th><th>n</th><th>mean</th><th>sd</th><th>p5</th><th>p50</th><th>p95</th><th>p99</th></tr>\n");
     for o in &real {

@@ -142,6 +142,27 @@ impl From<PrecisionArg> for Precision {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FormatArg {
+    /// scenarios.csv (resumable, shardable; what every tool opens).
+    Csv,
+    /// scenarios.parquet: typed columns, each with its unit, and the
+    /// run's summary.json in the file's metadata (pandas, polars, pyarrow).
+    Parquet,
+    /// No per-scenario file: summary.json and the report's tables only.
+    None,
+}
+
+impl From<FormatArg> for run::ScenarioFormat {
+    fn from(f: FormatArg) -> Self {
+        match f {
+            FormatArg::Csv => run::ScenarioFormat::Csv,
+            FormatArg::Parquet => run::ScenarioFormat::Parquet,
+            FormatArg::None => run::ScenarioFormat::None,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ModelArg {
     /// The crash model.
     Crash,
@@ -186,6 +207,10 @@ pub struct RunArgs {
     /// run starts from scratch. Not for saltelli/morris studies.
     #[arg(long)]
     pub resume: bool,
+    /// The per-scenario file. Only csv can be resumed or sharded, and a
+    /// saltelli/morris study's rows are always csv (its ranking reads them).
+    #[arg(long, value_enum, default_value_t = FormatArg::Csv)]
+    pub format: FormatArg,
 }
 
 #[derive(Debug, Args)]
@@ -249,6 +274,12 @@ pub struct BenchArgs {
     /// Time the GPU engine alone: no CPU rows (needs --backend gpu).
     #[arg(long, requires = "backend")]
     pub skip_cpu: bool,
+    /// Time the host path instead of the engines: the reference study cut
+    /// to 2 steps per scenario, in memory and then as `run` writes it with
+    /// each --format (none, csv, parquet), so sampling, summarising and
+    /// writing bound the rate (e.g. --host-path --scenarios 1048576).
+    #[arg(long, conflicts_with_all = ["skip_cpu", "cpu_scenarios", "peak_gflops"])]
+    pub host_path: bool,
     /// Timed runs per configuration (after one warm-up run).
     #[arg(long, value_name = "R", default_value_t = 3, value_parser = count_parser())]
     pub repeat: usize,
@@ -326,6 +357,7 @@ fn run_cmd(args: RunArgs) -> Result<ExitCode> {
         backend: args.backend.into(),
         shard: args.shard,
         resume: args.resume,
+        format: args.format.into(),
         ..Default::default()
     };
     if study.is_ranking() && opts.shard.is_none() {
@@ -487,6 +519,13 @@ fn write_run_summary(
         writeln!(w, "  {}", probs.join("   "))?;
     }
     write_clamped_line(w, study, &r.clamped)?;
+    if r.format == run::ScenarioFormat::None {
+        return writeln!(
+            w,
+            "  wrote {} (--format none: no per-scenario file)",
+            r.summary_path.display()
+        );
+    }
     writeln!(
         w,
         "  wrote {} and {}{}",

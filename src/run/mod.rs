@@ -36,6 +36,7 @@ pub mod checkpoint;
 pub mod fold;
 pub mod outdir;
 pub mod output;
+pub mod parquet;
 pub mod shard;
 pub mod source;
 
@@ -93,6 +94,39 @@ impl std::str::FromStr for Precision {
             _ => Err(format!(
                 "unknown precision \"{s}\"; allowed \"f64\", \"f32\""
             )),
+        }
+    }
+}
+
+/// The per-scenario file a run writes beside summary.json.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ScenarioFormat {
+    /// scenarios.csv: every reader opens it; resumable and shardable.
+    #[default]
+    Csv,
+    /// scenarios.parquet ([`parquet`]): typed columns, units and the study
+    /// in the metadata, about a quarter of the CSV's size.
+    Parquet,
+    /// No per-scenario file: summary.json (and the report's tables) only,
+    /// for runs too large to keep row by row.
+    None,
+}
+
+impl ScenarioFormat {
+    pub fn name(self) -> &'static str {
+        match self {
+            ScenarioFormat::Csv => "csv",
+            ScenarioFormat::Parquet => "parquet",
+            ScenarioFormat::None => "none",
+        }
+    }
+
+    /// The file's name in a results directory, if the format writes one.
+    pub fn file_name(self) -> Option<&'static str> {
+        match self {
+            ScenarioFormat::Csv => Some("scenarios.csv"),
+            ScenarioFormat::Parquet => Some(parquet::FILE),
+            ScenarioFormat::None => None,
         }
     }
 }
@@ -320,6 +354,9 @@ pub struct RunOptions {
     /// Least time between two checkpoints (one is written after a chunk
     /// once this much time has passed since the last); default 1 s.
     pub checkpoint_every: Duration,
+    /// The per-scenario file. Only CSV can be resumed or sharded, and a
+    /// ranking design's rows are always CSV (its ranking reads them back).
+    pub format: ScenarioFormat,
 }
 
 impl Default for RunOptions {
@@ -335,6 +372,7 @@ impl Default for RunOptions {
             resume: false,
             layout: Layout::default(),
             checkpoint_every: Duration::from_secs(1),
+            format: ScenarioFormat::Csv,
         }
     }
 }
@@ -362,7 +400,12 @@ pub struct RunResult {
     pub backend_note: Option<String>,
     /// The contents of summary.json.
     pub summary_json: Value,
+    /// The per-scenario file (scenarios.csv, or scenarios.parquet with
+    /// [`ScenarioFormat::Parquet`]; the name a CSV would have had with
+    /// [`ScenarioFormat::None`], which writes none).
     pub scenarios_csv: PathBuf,
+    /// Its format.
+    pub format: ScenarioFormat,
     pub summary_path: PathBuf,
     /// The scenario indices this run simulated: all of them, or a shard's.
     pub scenarios: Range<u64>,
@@ -511,9 +554,30 @@ fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
 }
 
 /// What [`execute`] hands its sink after each chunk: the chunk's first
-/// index and rows (in index order), the block the chunk completed, if any,
-/// and the fold so far.
-type ChunkSink<'a> = dyn FnMut(u64, &[Row], Option<&BlockTotals>, &Fold) -> Result<()> + 'a;
+/// index and rows (in index order), their encoding ([`ChunkEncoder`]), the
+/// block the chunk completed, if any, and the fold so far.
+type ChunkSink<'a> =
+    dyn FnMut(u64, &[Row], Encoded, Option<&BlockTotals>, &Fold) -> Result<()> + 'a;
+
+/// A chunk's rows as its run writes them, made on a worker thread
+/// ([`ChunkEncoder`]).
+pub(crate) enum Encoded {
+    /// scenarios.csv's lines.
+    Csv(Vec<u8>),
+    /// scenarios.parquet's record batch.
+    Columns(arrow_array::RecordBatch),
+    /// Nothing to write.
+    Nothing,
+}
+
+/// How [`execute`] encodes a chunk's rows (from index `first`) for its
+/// sink, on the worker threads.
+pub(crate) type ChunkEncoder<'a> = dyn Fn(u64, &[Row]) -> Encoded + Sync + 'a;
+
+/// Chunks per batch on the CPU engine: enough that the per-chunk summary
+/// and encoding spread over the workers, few enough that a batch's rows
+/// stay small (8 × 4096 rows, a few MB).
+const CPU_BATCH_CHUNKS: u64 = 8;
 
 /// Simulates the scenarios `range` of `source` chunk by chunk (the chunks
 /// of `plan`; the range starts on a chunk boundary), folding each chunk
@@ -533,12 +597,13 @@ fn execute<T: BatchReal>(
     gpu: Kernels<'_>,
     fold: &mut Fold,
     progress: &dyn Fn(u64),
+    encode: &ChunkEncoder<'_>,
     sink: &mut ChunkSink<'_>,
 ) -> Result<()> {
     let tables = RunTables::<T>::of(study);
     let span = match gpu.batch_size(study.model) {
         Some(b) => (b as u64 / chunk_size).clamp(1, GPU_CHUNKS),
-        None => 1,
+        None => CPU_BATCH_CHUNKS,
     };
     let batch_end = |start: u64| {
         plan.chunk_start(plan.chunk_of(start).saturating_add(span))
@@ -550,16 +615,34 @@ fn execute<T: BatchReal>(
         };
         simulate_points(study, &tables, pool, gpu, (end - start) as usize, &point)
     };
+    // Each chunk's totals and encoding are its own (the fold merges them in
+    // index order), so the workers make them; only the merge and the sink
+    // are serial.
     let mut absorb = |start: u64, rows: &[Row]| -> Result<()> {
         let end = start + rows.len() as u64;
+        let mut chunks = Vec::new();
         let mut first = start;
         while first < end {
             let last = plan.chunk_end(first).min(end);
-            let rows = &rows[(first - start) as usize..(last - start) as usize];
-            let closed = fold.absorb(&BlockTotals::of_rows(study, rows));
-            sink(first, rows, closed.as_ref(), fold)?;
-            progress(fold.done());
+            chunks.push(first..last);
             first = last;
+        }
+        let rows_of = |c: &Range<u64>| &rows[(c.start - start) as usize..(c.end - start) as usize];
+        let prepared: Vec<(BlockTotals, Encoded)> = pool.install(|| {
+            chunks
+                .par_iter()
+                .map(|c| {
+                    (
+                        BlockTotals::of_rows(study, rows_of(c)),
+                        encode(c.start, rows_of(c)),
+                    )
+                })
+                .collect()
+        });
+        for (c, (totals, encoded)) in chunks.iter().zip(prepared) {
+            let closed = fold.absorb(&totals);
+            sink(c.start, rows_of(c), encoded, closed.as_ref(), fold)?;
+            progress(fold.done());
         }
         Ok(())
     };
@@ -623,7 +706,7 @@ pub fn run_in_memory_on(
             .map_err(|e| Error::input("command line", "--scenarios", e.to_string()))?,
     );
     let t0 = Instant::now();
-    let mut sink = |_: u64, rows: &[Row], _: Option<&BlockTotals>, _: &Fold| {
+    let mut sink = |_: u64, rows: &[Row], _: Encoded, _: Option<&BlockTotals>, _: &Fold| {
         std::hint::black_box(rows);
         Ok(())
     };
@@ -654,6 +737,7 @@ pub fn run_in_memory_on(
             engine.cpu_kernels(),
             &mut fold,
             &|_| {},
+            &|_, _| Encoded::Nothing,
             &mut sink,
         )?,
         Precision::F32 => execute::<f32>(
@@ -666,6 +750,7 @@ pub fn run_in_memory_on(
             gpu,
             &mut fold,
             &|_| {},
+            &|_, _| Encoded::Nothing,
             &mut sink,
         )?,
     };
@@ -859,6 +944,27 @@ fn run_into(
     let out = &opts.out_dir;
     let seed = opts.seed.unwrap_or(study.seed);
     let (source, plan, range) = planned(study, opts)?;
+    let format = opts.format;
+    if format != ScenarioFormat::Csv {
+        let refuse = |why: &str| {
+            Err(Error::input(
+                "command line",
+                "--format",
+                format!("`{}` {why}; use --format csv", format.name()),
+            ))
+        };
+        if !matches!(source, PointSource::Plain(_)) {
+            return refuse(
+                "is for Monte Carlo studies: a ranking design's rows are written as CSV, which its ranking reads back",
+            );
+        }
+        if opts.shard.is_some() {
+            return refuse("cannot be sharded (merge joins CSV shards)");
+        }
+        if opts.resume {
+            return refuse("cannot be resumed (only a CSV run is checkpointed)");
+        }
+    }
     let samples = plan.total();
     let layout = opts.layout;
     let pool = thread_pool(opts.threads)?;
@@ -875,7 +981,7 @@ fn run_into(
         &plan,
         opts.shard,
     );
-    let csv_path = out.join("scenarios.csv");
+    let csv_path = out.join(format.file_name().unwrap_or("scenarios.csv"));
     let summary_path = out.join("summary.json");
     let shard = opts.shard.map(|sh| ShardInfo {
         shard: sh,
@@ -883,8 +989,14 @@ fn run_into(
         sidecar: out.join(crate::run::shard::SIDECAR),
     });
 
-    let (mut partial, mut fold, next) = if opts.resume {
-        Partial::resume(out, &identity, &range, &plan, study, opts.checkpoint_every)?
+    let f32_out = opts.precision == Precision::F32;
+    let started = Instant::now();
+    let (mut partial, mut fold, next) = if format != ScenarioFormat::Csv {
+        (None, Fold::new(study, layout), range.start)
+    } else if opts.resume {
+        let (p, f, n) =
+            Partial::resume(out, &identity, &range, &plan, study, opts.checkpoint_every)?;
+        (Some(p), f, n)
     } else {
         let meta = shard
             .as_ref()
@@ -899,34 +1011,69 @@ fn run_into(
             &fold,
             opts.checkpoint_every,
         )?;
-        (p, fold, range.start)
+        (Some(p), fold, range.start)
+    };
+    let schema = parquet::schema(
+        study,
+        &outputs,
+        f32_out,
+        &study_json(study, samples, seed, opts.precision),
+    );
+    let mut columns = match format {
+        ScenarioFormat::Parquet => Some(parquet::ParquetRows::create(
+            &stage.join(parquet::FILE),
+            &schema,
+        )?),
+        _ => None,
+    };
+    let discard = |partial: Option<Partial>| {
+        if let Some(p) = partial {
+            p.discard();
+        }
     };
     let resumed_at = opts.resume.then_some(next);
     let body = (|| -> Result<(RunResult, Vec<AtomicFile>)> {
-        let f32_out = opts.precision == Precision::F32;
-        let mut text = String::with_capacity(1 << 16);
         let hooks = std::cell::RefCell::new(&mut *hooks);
-        let mut sink = |first: u64, rows: &[Row], closed: Option<&BlockTotals>, fold: &Fold| {
-            text.clear();
-            for (k, row) in rows.iter().enumerate() {
-                csv_row(
-                    &mut text,
-                    &source,
-                    first + k as u64,
-                    study,
-                    &outputs,
-                    row,
-                    f32_out,
-                );
+        let encode = |first: u64, rows: &[Row]| match format {
+            ScenarioFormat::Csv => {
+                let mut text = String::with_capacity(rows.len() * 512);
+                for (k, row) in rows.iter().enumerate() {
+                    csv_row(
+                        &mut text,
+                        &source,
+                        first + k as u64,
+                        study,
+                        &outputs,
+                        row,
+                        f32_out,
+                    );
+                }
+                Encoded::Csv(text.into_bytes())
             }
-            partial.write_rows(text.as_bytes())?;
+            ScenarioFormat::Parquet => Encoded::Columns(parquet::batch(
+                &schema, study, &outputs, first, rows, f32_out,
+            )),
+            ScenarioFormat::None => Encoded::Nothing,
+        };
+        let mut sink = |first: u64,
+                        rows: &[Row],
+                        encoded: Encoded,
+                        closed: Option<&BlockTotals>,
+                        fold: &Fold| {
             let end = first + rows.len() as u64;
-            if let (Some(b), Some(_)) = (closed, &shard) {
-                // The block that ended with this chunk.
-                partial.write_block(plan.block_of(end - 1), b)?;
-            }
-            if partial.due() {
-                partial.checkpoint(fold, end)?;
+            match (encoded, &mut partial, &mut columns) {
+                (Encoded::Csv(text), Some(partial), _) => {
+                    partial.write_rows(&text)?;
+                    if let (Some(b), Some(_)) = (closed, &shard) {
+                        // The block that ended with this chunk.
+                        partial.write_block(plan.block_of(end - 1), b)?;
+                    }
+                    if partial.due() {
+                        partial.checkpoint(fold, end)?;
+                    }
+                }
+                (Encoded::Columns(batch), _, Some(columns)) => columns.write(&batch)?,
+                _ => {}
             }
             hooks.borrow_mut().rows(&source, first, rows);
             Ok(())
@@ -957,6 +1104,7 @@ fn run_into(
                     engine.cpu_kernels(),
                     &mut fold,
                     progress,
+                    &encode,
                     &mut sink,
                 )?,
                 Precision::F32 => execute::<f32>(
@@ -969,6 +1117,7 @@ fn run_into(
                     gpu,
                     &mut fold,
                     progress,
+                    &encode,
                     &mut sink,
                 )?,
             };
@@ -979,13 +1128,18 @@ fn run_into(
             }
         }
         let ran = range.start..end;
-        if let Some(b) = fold.close()
+        if let (Some(b), Some(partial)) = (fold.close(), &mut partial)
             && shard.is_some()
         {
             partial.write_block(plan.block_of(end - 1), &b)?;
         }
-        partial.sync()?;
-        let wall_s = partial.wall_s();
+        let wall_s = match &mut partial {
+            Some(partial) => {
+                partial.sync()?;
+                partial.wall_s()
+            }
+            None => started.elapsed().as_secs_f64(),
+        };
         let totals = std::mem::replace(&mut fold.total, BlockTotals::empty(study));
         let samples = if source.is_staged() { end } else { samples };
         let mut result = RunResult {
@@ -1001,6 +1155,7 @@ fn run_into(
             backend_note: engine.note.clone(),
             summary_json: Value::Null,
             scenarios_csv: csv_path.clone(),
+            format,
             summary_path: summary_path.clone(),
             scenarios: ran,
             shard: shard.clone(),
@@ -1011,18 +1166,24 @@ fn run_into(
         let mut beside = Vec::new();
         if shard.is_none() {
             let mut summary = std::mem::take(&mut result.summary_json);
-            beside =
-                hooks
-                    .into_inner()
-                    .finish(&source, partial.csv_path(), &mut summary, &result)?;
+            let rows_path = match &partial {
+                Some(p) => p.csv_path().to_path_buf(),
+                None => stage.join(format.file_name().unwrap_or("scenarios.csv")),
+            };
+            beside = hooks
+                .into_inner()
+                .finish(&source, &rows_path, &mut summary, &result)?;
             result.summary_json = summary;
+        }
+        if let Some(columns) = columns.take() {
+            beside.insert(0, columns.finish(&result.summary_json)?);
         }
         Ok((result, beside))
     })();
     let (result, beside) = match body {
         Ok(r) => r,
         Err(e) => {
-            partial.discard();
+            discard(partial);
             return Err(e);
         }
     };
@@ -1038,7 +1199,7 @@ fn run_into(
     let json_file = match written {
         Ok(f) => f,
         Err(e) => {
-            partial.discard();
+            discard(partial);
             return Err(e);
         }
     };
@@ -1047,10 +1208,12 @@ fn run_into(
     // the set goes in place or not at all.
     let staged_sidecar = stage.join(crate::run::shard::SIDECAR);
     let committed = partial
-        .commit(
-            &stage.join("scenarios.csv"),
-            shard.as_ref().map(|_| staged_sidecar.as_path()),
-        )
+        .map_or(Ok(()), |p| {
+            p.commit(
+                &stage.join("scenarios.csv"),
+                shard.as_ref().map(|_| staged_sidecar.as_path()),
+            )
+        })
         .and_then(|_| json_file.commit())
         .and_then(|_| beside.into_iter().try_for_each(AtomicFile::commit));
     // Done, or failed past the point a resume could go on from: either
@@ -1153,6 +1316,39 @@ pub fn output_json(spec: &OutputSpec, v: f64) -> Value {
     }
 }
 
+/// The study's fixed inputs: every parameter's value but the varied ones.
+fn fixed_json(study: &Study) -> Value {
+    let mut fixed = study.base_json();
+    if let Value::Object(m) = &mut fixed {
+        for v in &study.varied {
+            m.remove(v.name);
+        }
+    }
+    fixed
+}
+
+/// What a run of `study` is, before it runs: summary.json's study keys
+/// without the results (scenarios.parquet's schema metadata).
+fn study_json(study: &Study, samples: u64, seed: u64, precision: Precision) -> Value {
+    let varied: Vec<Value> = study
+        .varied
+        .iter()
+        .map(|v| json!({ "name": v.name, "distribution": v.written() }))
+        .collect();
+    json!({
+        "study": study.name,
+        "model": study.model.name(),
+        "source": study.source,
+        "samples": samples,
+        "seed": seed,
+        "sampler": study.sampler_name(),
+        "precision": precision.name(),
+        "varied": varied,
+        "fixed": fixed_json(study),
+        "chairsim_version": env!("CARGO_PKG_VERSION"),
+    })
+}
+
 /// The contents of summary.json for a finished run (a shard's: its own
 /// scenarios' summary, `samples` the whole study's, the slice in the
 /// manifest's `shard`).
@@ -1187,12 +1383,7 @@ fn summary_json(
             })
         })
         .collect();
-    let mut fixed = study.base_json();
-    if let Value::Object(m) = &mut fixed {
-        for v in &study.varied {
-            m.remove(v.name);
-        }
-    }
+    let fixed = fixed_json(study);
     let ran = r.scenarios.end - r.scenarios.start;
     let mut v = json!({
         "study": study.name,

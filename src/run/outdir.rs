@@ -48,7 +48,12 @@ const MOVED: &str = ".moved";
 pub fn is_result_name(name: &str) -> bool {
     matches!(
         name,
-        "scenarios.csv" | "summary.json" | "report.html" | "shard.jsonl" | "ranking.csv"
+        "scenarios.csv"
+            | "scenarios.parquet"
+            | "summary.json"
+            | "report.html"
+            | "shard.jsonl"
+            | "ranking.csv"
     ) || (name.starts_with("ranking-") && name.ends_with(".csv"))
 }
 

@@ -207,6 +207,18 @@ fn a_full_disk_at_any_write_leaves_the_earlier_results_untouched() {
     ] {
         assert!(failed_at(&failed, name), "no failure at {name}: {failed:?}");
     }
+    // A Parquet run over it: its file, too, goes in with the set or not
+    // at all.
+    let failed = every_write_fails_cleanly(
+        &sb,
+        &["run", "a.toml", "--out", "res", "--format", "parquet"],
+        &sb.path("res"),
+    );
+    assert!(failed_at(&failed, "scenarios.parquet"), "{failed:?}");
+    assert_eq!(
+        files_in(&sb.path("res")),
+        ["report.html", "scenarios.parquet", "summary.json"]
+    );
     // A ranking run (ranking.csv) over it, then `rank` adding a ranking.
     let rank_args = ["run", "rank.toml", "--out", "res"];
     let failed = every_write_fails_cleanly(&sb, &rank_args, &sb.path("res"));

@@ -24,6 +24,7 @@ mod belted;
 mod bench;
 mod cli;
 mod comfort;
+mod formats;
 mod golden;
 mod gpu;
 mod integrity;
