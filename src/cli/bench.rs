@@ -109,6 +109,9 @@ pub(super) fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
         Path::new("."),
         "rail-reference",
     )?;
+    if args.host_path {
+        return host_path_cmd(&args);
+    }
     let precision: Precision = args.precision.into();
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let cpu = cpu_model().unwrap_or_else(|| "unknown CPU".to_string());
@@ -460,6 +463,210 @@ pub(super) fn bench_cmd(args: BenchArgs) -> Result<ExitCode> {
         }
         for w in &warnings {
             writeln!(out, "warning: {w}")?;
+        }
+    }
+    out.flush()?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The study `--host-path` times: the reference study cut to two
+/// integration steps per scenario (no settling, 0.5 ms steps, 1 ms), so
+/// the run is bound by sampling, summarising and writing, not by physics.
+fn host_path_study() -> Result<Study> {
+    let text = REFERENCE_STUDY.replacen(
+        "[fixed]\n",
+        "[fixed]\nsettle_ms = 0\ndt_ms = 0.5\nsim_duration_ms = 1\n",
+        1,
+    );
+    Ok(Study::from_toml_str(
+        &text,
+        "studies/rail-reference.toml (built in, cut to 2 steps per scenario)",
+        Path::new("."),
+        "rail-reference",
+    )?)
+}
+
+/// The process's peak resident memory so far, MiB (Linux; `None` elsewhere).
+fn peak_rss_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let kib: f64 = status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmHWM:"))?
+        .trim()
+        .trim_end_matches("kB")
+        .trim()
+        .parse()
+        .ok()?;
+    Some(kib / 1024.0)
+}
+
+/// One `--host-path` configuration's timed runs.
+struct HostRow {
+    label: &'static str,
+    /// Wall time of the run (simulating, summarising and writing the
+    /// per-scenario file and summary.json), s.
+    run_s: Vec<f64>,
+    /// With the report rendered and the set put in place, as `run` does, s.
+    total_s: Vec<f64>,
+    /// Bytes of the per-scenario file.
+    file_bytes: u64,
+    /// The process's peak resident memory after this row, MiB.
+    peak_rss_mib: Option<f64>,
+}
+
+/// `chairsim bench --host-path`: the host side of a run at the rate a GPU
+/// would feed it. The same scenarios in memory (the baseline: no file),
+/// then as `chairsim run` writes them with each `--format`, in this order,
+/// so a growing peak memory would show.
+pub(super) fn host_path_cmd(args: &BenchArgs) -> Result<ExitCode> {
+    let study = host_path_study()?;
+    let precision: Precision = args.precision.into();
+    let backend = match args.backend {
+        Backend::Gpu => run::Backend::Gpu,
+        _ => run::Backend::Cpu,
+    };
+    let engine = run::Engine::select(backend, precision)?;
+    let n = args.scenarios;
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let cpu = cpu_model().unwrap_or_else(|| "unknown CPU".to_string());
+    let tmp = tempfile::tempdir().context("a temporary directory for the bench's runs")?;
+    let mut steps_per_run = 0;
+    let mut rows: Vec<HostRow> = Vec::new();
+    let formats = [
+        ("in memory", None),
+        ("none", Some(run::ScenarioFormat::None)),
+        ("csv", Some(run::ScenarioFormat::Csv)),
+        ("parquet", Some(run::ScenarioFormat::Parquet)),
+    ];
+    for (label, format) in formats {
+        let mut row = HostRow {
+            label,
+            run_s: Vec::new(),
+            total_s: Vec::new(),
+            file_bytes: 0,
+            peak_rss_mib: None,
+        };
+        // One warm-up, then the timed runs.
+        for k in 0..=args.repeat {
+            let count = if k == 0 { n.min(1 << 16) } else { n };
+            let t0 = std::time::Instant::now();
+            let (run_s, steps) = match format {
+                None => {
+                    let r = run::run_in_memory_on(&study, count, precision, None, &engine)?;
+                    (r.wall_s, r.scenario_steps)
+                }
+                Some(format) => {
+                    let opts = RunOptions {
+                        out_dir: tmp.path().join(label),
+                        samples: Some(count),
+                        precision,
+                        backend,
+                        format,
+                        ..Default::default()
+                    };
+                    let (r, _) = chairsim::report::run_with_report(&study, &opts, &|_| {})?;
+                    row.file_bytes = std::fs::metadata(&r.scenarios_csv).map_or(0, |m| m.len());
+                    (r.wall_s, r.scenario_steps)
+                }
+            };
+            if k > 0 {
+                row.total_s.push(t0.elapsed().as_secs_f64());
+                row.run_s.push(run_s);
+                steps_per_run = steps;
+            }
+        }
+        row.peak_rss_mib = peak_rss_mib();
+        rows.push(row);
+    }
+    let rate = |xs: &[f64]| median(xs).max(1e-12);
+    let csv_rate = rows
+        .iter()
+        .find(|r| r.label == "csv")
+        .map(|r| n as f64 / rate(&r.run_s));
+    let mut out = std::io::stdout().lock();
+    if args.json {
+        let runs: Vec<Value> = rows
+            .iter()
+            .map(|r| {
+                let per_s: Vec<f64> = r.run_s.iter().map(|w| n as f64 / w.max(1e-12)).collect();
+                let steps: Vec<f64> = r
+                    .run_s
+                    .iter()
+                    .map(|w| steps_per_run as f64 / w.max(1e-12))
+                    .collect();
+                let with_report: Vec<f64> =
+                    r.total_s.iter().map(|w| n as f64 / w.max(1e-12)).collect();
+                json!({
+                    "format": r.label,
+                    "run_wall_s": r.run_s,
+                    "scenarios_per_s": spread(&per_s),
+                    "scenario_steps_per_s": spread(&steps),
+                    "with_report_wall_s": (r.label != "in memory").then_some(&r.total_s),
+                    "with_report_scenarios_per_s": (r.label != "in memory").then(|| spread(&with_report)),
+                    "file_bytes": r.file_bytes,
+                    "peak_rss_mib": r.peak_rss_mib,
+                    "speedup_vs_csv": csv_rate.map(|c| n as f64 / rate(&r.run_s) / c),
+                })
+            })
+            .collect();
+        let v = json!({
+            "chairsim_version": env!("CARGO_PKG_VERSION"),
+            "bench": "host_path",
+            "study": format!("{} at 2 steps per scenario", study.name),
+            "scenarios": n,
+            "scenario_steps_per_run": steps_per_run,
+            "repeat": args.repeat,
+            "backend": engine.backend(),
+            "adapter": engine.adapter().unwrap_or_else(|| cpu.clone()),
+            "precision": precision.name(),
+            "machine": { "cores": cores, "cpu": cpu },
+            "runs": runs,
+        });
+        serde_json::to_writer_pretty(&mut out, &v)?;
+        writeln!(out)?;
+    } else {
+        writeln!(
+            out,
+            "chairsim {} bench --host-path: {} at 2 steps per scenario ({n} scenarios, {steps_per_run} steps per run), {} {}, {} timed runs each",
+            env!("CARGO_PKG_VERSION"),
+            study.name,
+            engine.backend(),
+            precision.name(),
+            args.repeat
+        )?;
+        writeln!(
+            out,
+            "machine: {}, {cores} cores",
+            engine.adapter().unwrap_or_else(|| cpu.clone())
+        )?;
+        writeln!(
+            out,
+            "{:<10} {:>14} {:>16} {:>20} {:>10} {:>9} {:>13}",
+            "format",
+            "scenarios/s",
+            "steps/s",
+            "with report, scen/s",
+            "file MB",
+            "vs csv",
+            "peak RSS MiB"
+        )?;
+        for r in &rows {
+            let per_s = n as f64 / rate(&r.run_s);
+            writeln!(
+                out,
+                "{:<10} {:>14.4e} {:>16.4e} {:>20} {:>10.1} {:>9} {:>13}",
+                r.label,
+                per_s,
+                steps_per_run as f64 / rate(&r.run_s),
+                if r.label == "in memory" {
+                    "-".to_string()
+                } else {
+                    format!("{:.4e}", n as f64 / rate(&r.total_s))
+                },
+                r.file_bytes as f64 / 1e6,
+                csv_rate.map_or("-".into(), |c| format!("{:.2}x", per_s / c)),
+                r.peak_rss_mib.map_or("-".into(), |m| format!("{m:.0}")),
+            )?;
         }
     }
     out.flush()?;

@@ -289,3 +289,38 @@ fn pass_timing_is_opt_in_and_reset_by_each_read() {
         }
     }
 }
+
+#[test]
+fn host_path_bench_times_each_format_against_the_in_memory_run() {
+    let out = bench(&[
+        "--host-path",
+        "--scenarios",
+        "4096",
+        "--repeat",
+        "1",
+        "--precision",
+        "f32",
+        "--json",
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let v: Value = serde_json::from_slice(&out.stdout).expect("bench JSON");
+    assert_eq!(v["bench"], "host_path");
+    // Two integration steps per scenario: the run is bound by the host.
+    assert_eq!(v["scenario_steps_per_run"], 2 * 4096, "{v:#}");
+    let runs = v["runs"].as_array().unwrap();
+    let formats: Vec<&str> = runs.iter().map(|r| r["format"].as_str().unwrap()).collect();
+    assert_eq!(formats, ["in memory", "none", "csv", "parquet"]);
+    for r in runs {
+        let rate = f64_of(&r["scenarios_per_s"]["median"], "scenarios/s");
+        assert!(rate > 0.0, "{r:#}");
+        let bytes = r["file_bytes"].as_u64().unwrap();
+        match r["format"].as_str().unwrap() {
+            "csv" | "parquet" => assert!(bytes > 0, "{r:#}"),
+            _ => assert_eq!(bytes, 0, "{r:#}"),
+        }
+    }
+    assert_eq!(f64_of(&runs[2]["speedup_vs_csv"], "csv vs csv"), 1.0);
+    // The Parquet file is the smaller: typed binary columns, no text.
+    assert!(runs[3]["file_bytes"].as_u64() < runs[2]["file_bytes"].as_u64());
+}
