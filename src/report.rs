@@ -95,7 +95,7 @@ pub fn write_report_into(dir: &Path, into: &Path, ranking: Option<&Ranking>) -> 
 pub fn run_with_report(
     study: &crate::study::Study,
     opts: &crate::run::RunOptions,
-    progress: &dyn Fn(u64),
+    progress: &(dyn Fn(u64) + Sync),
 ) -> Result<(crate::run::RunResult, Option<PathBuf>)> {
     let out = OutDir::acquire(&opts.out_dir)?;
     let engine = crate::run::Engine::for_study(study, opts.backend, opts.precision)?;
@@ -133,7 +133,7 @@ pub fn merge_with_report(
 pub fn run_ranking_with_report(
     study: &Study,
     opts: &ranking::RunOptions,
-    progress: &dyn Fn(u64, u64),
+    progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<(ranking::RunResult, PathBuf)> {
     let path = opts.out_dir.join("report.html");
     let run = ranking::run_ranking(study, opts, progress, &|f: &Finished<'_>| {

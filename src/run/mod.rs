@@ -471,10 +471,15 @@ pub(crate) fn simulate_points<T: BatchReal>(
     gpu: Kernels<'_>,
     count: usize,
     point: &(dyn Fn(usize, &mut PointScratch) + Sync),
+    simulated: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<Row>> {
     match study.model {
-        ModelKind::Crash => simulate_model::<Crash, T>(study, tables, pool, gpu, count, point),
-        ModelKind::Ride => simulate_model::<Ride, T>(study, tables, pool, gpu, count, point),
+        ModelKind::Crash => {
+            simulate_model::<Crash, T>(study, tables, pool, gpu, count, point, simulated)
+        }
+        ModelKind::Ride => {
+            simulate_model::<Ride, T>(study, tables, pool, gpu, count, point, simulated)
+        }
     }
 }
 
@@ -491,6 +496,7 @@ fn simulate_model<M: Model, T: BatchReal>(
     gpu: Kernels<'_>,
     count: usize,
     point: &(dyn Fn(usize, &mut PointScratch) + Sync),
+    simulated: &(dyn Fn(usize) + Sync),
 ) -> Result<Vec<Row>> {
     let k = study.dims();
     let scratch = || PointScratch {
@@ -517,6 +523,7 @@ fn simulate_model<M: Model, T: BatchReal>(
             });
             let params: Vec<M::Params<f64>> = sampled.iter().map(|(p, _)| *p).collect();
             let sims = kernel.simulate(&params, study.tables::<M>())?;
+            simulated(count);
             sampled.into_iter().zip(sims).map(row).collect()
         }
         None => {
@@ -535,6 +542,7 @@ fn simulate_model<M: Model, T: BatchReal>(
                         } else {
                             M::simulate_batch::<T>(&params, tables)
                         };
+                        simulated(sims.len());
                         sampled.into_iter().zip(sims).map(row).collect::<Vec<Row>>()
                     })
                     .flatten_iter()
@@ -582,7 +590,8 @@ const CPU_BATCH_CHUNKS: u64 = 8;
 /// Simulates the scenarios `range` of `source` chunk by chunk (the chunks
 /// of `plan`; the range starts on a chunk boundary), folding each chunk
 /// into `fold` and handing it to `sink`, in index order; `progress` gets
-/// the scenarios folded. The caller closes the last, ragged block. With
+/// the scenarios simulated so far, from the worker that finished some
+/// (never less than the last count it got). The caller closes the last, ragged block. With
 /// `gpu` (and `T = f32`) the parameters are sampled on the CPU and
 /// simulated on the device, up to [`GPU_CHUNKS`] chunks per batch; the
 /// chunks and what is done with them are the same.
@@ -596,11 +605,27 @@ fn execute<T: BatchReal>(
     pool: &rayon::ThreadPool,
     gpu: Kernels<'_>,
     fold: &mut Fold,
-    progress: &dyn Fn(u64),
+    progress: &(dyn Fn(u64) + Sync),
     encode: &ChunkEncoder<'_>,
     sink: &mut ChunkSink<'_>,
 ) -> Result<()> {
     let tables = RunTables::<T>::of(study);
+    // Progress as the workers finish their tasks (a batch of long
+    // scenarios can take minutes), never moving back: the scenarios
+    // simulated so far, from whichever thread finished some.
+    let shown = std::sync::Mutex::new(fold.done());
+    let report = |now: u64| {
+        let mut s = shown.lock().unwrap_or_else(|e| e.into_inner());
+        if now > *s {
+            *s = now;
+            progress(now);
+        }
+    };
+    let counter = std::sync::atomic::AtomicU64::new(fold.done());
+    let simulated = |k: usize| {
+        let k = k as u64;
+        report(counter.fetch_add(k, std::sync::atomic::Ordering::Relaxed) + k);
+    };
     let span = match gpu.batch_size(study.model) {
         Some(b) => (b as u64 / chunk_size).clamp(1, GPU_CHUNKS),
         None => CPU_BATCH_CHUNKS,
@@ -613,7 +638,15 @@ fn execute<T: BatchReal>(
         let point = |j: usize, s: &mut PointScratch| {
             source.point(start + j as u64, &mut s.u, &mut s.ab);
         };
-        simulate_points(study, &tables, pool, gpu, (end - start) as usize, &point)
+        simulate_points(
+            study,
+            &tables,
+            pool,
+            gpu,
+            (end - start) as usize,
+            &point,
+            &simulated,
+        )
     };
     // Each chunk's totals and encoding are its own (the fold merges them in
     // index order), so the workers make them; only the merge and the sink
@@ -642,7 +675,6 @@ fn execute<T: BatchReal>(
         for (c, (totals, encoded)) in chunks.iter().zip(prepared) {
             let closed = fold.absorb(&totals);
             sink(c.start, rows_of(c), encoded, closed.as_ref(), fold)?;
-            progress(fold.done());
         }
         Ok(())
     };
@@ -777,9 +809,15 @@ pub fn run_in_memory_on(
 
 /// Runs a study: writes `scenarios.csv` and `summary.json` into
 /// `opts.out_dir`, which this process holds for the run and which gets
-/// them as one set ([`crate::run::outdir`]). `progress` is called on the
-/// calling thread with the number of scenarios done after each chunk.
-pub fn run_study(study: &Study, opts: &RunOptions, progress: &dyn Fn(u64)) -> Result<RunResult> {
+/// them as one set ([`crate::run::outdir`]). `progress` is called, from
+/// any of the run's threads, with the number of scenarios simulated so far
+/// each time a worker finishes a task of them (a few dozen scenarios on
+/// the CPU, a batch on the GPU), never with a smaller number than before.
+pub fn run_study(
+    study: &Study,
+    opts: &RunOptions,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<RunResult> {
     let engine = Engine::for_study(study, opts.backend, opts.precision)?;
     run_study_on(study, opts, &engine, progress)
 }
@@ -791,7 +829,7 @@ pub fn run_study_on(
     study: &Study,
     opts: &RunOptions,
     engine: &Engine,
-    progress: &dyn Fn(u64),
+    progress: &(dyn Fn(u64) + Sync),
 ) -> Result<RunResult> {
     let out = OutDir::acquire(&opts.out_dir)?;
     let result = run_study_staged(study, opts, engine, progress, &out)?;
@@ -806,7 +844,7 @@ pub fn run_study_staged(
     study: &Study,
     opts: &RunOptions,
     engine: &Engine,
-    progress: &dyn Fn(u64),
+    progress: &(dyn Fn(u64) + Sync),
     out: &OutDir,
 ) -> Result<RunResult> {
     run_with_hooks(study, opts, engine, progress, &mut NoHooks, out.staging())
@@ -849,7 +887,7 @@ pub(crate) fn run_with_hooks(
     study: &Study,
     opts: &RunOptions,
     engine: &Engine,
-    progress: &dyn Fn(u64),
+    progress: &(dyn Fn(u64) + Sync),
     hooks: &mut dyn RunHooks,
     stage: &Path,
 ) -> Result<RunResult> {
@@ -936,7 +974,7 @@ fn run_into(
     study: &Study,
     opts: &RunOptions,
     engine: &Engine,
-    progress: &dyn Fn(u64),
+    progress: &(dyn Fn(u64) + Sync),
     hooks: &mut dyn RunHooks,
     stage: &Path,
 ) -> Result<RunResult> {
@@ -1583,6 +1621,7 @@ mod tests {
             Kernels::default(),
             N as usize,
             &point,
+            &|_| {},
         )
         .unwrap();
         let chunk = |c: &[Row]| BlockTotals::of_rows(&study, c);

@@ -31,6 +31,7 @@ mod integrity;
 mod missing;
 mod pavement;
 mod physics;
+mod progress;
 mod ranking;
 mod ride;
 mod ride_gpu;
