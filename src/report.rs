@@ -611,6 +611,79 @@ fn fmt(x: f64) -> String {
     }
 }
 
+/// A varied parameter's distribution (summary.json's `distribution`, as
+/// the study wrote it) as people read it, with the parameter's `unit`:
+/// "uniform, 0.3 to 0.6", "normal, mean 78 kg, sd 15 kg, within 50 to
+/// 115 kg", "true with probability 0.8", "one of none, straps, docking".
+fn distribution_text(d: &Value, unit: &str) -> String {
+    let Some(m) = d.as_object() else {
+        return d.to_string();
+    };
+    let u = match unit {
+        "" | "-" | "bool" | "choice" | "path" => String::new(),
+        u => format!(" {u}"),
+    };
+    let text = |k: &str| m.get(k).map(json_plain);
+    let kind = m.get("dist").and_then(Value::as_str).unwrap_or("");
+    let made = match kind {
+        "uniform" => (|| Some(format!("uniform, {} to {}{u}", text("min")?, text("max")?)))(),
+        "triangular" => (|| {
+            Some(format!(
+                "triangular, {} to {}{u}, mode {}{u}",
+                text("min")?,
+                text("max")?,
+                text("mode")?
+            ))
+        })(),
+        "normal" => (|| {
+            Some(format!(
+                "normal, mean {}{u}, sd {}{u}",
+                text("mean")?,
+                text("sd")?
+            ))
+        })(),
+        "truncnormal" => (|| {
+            Some(format!(
+                "normal, mean {}{u}, sd {}{u}, within {} to {}{u}",
+                text("mean")?,
+                text("sd")?,
+                text("min")?,
+                text("max")?
+            ))
+        })(),
+        "bernoulli" => text("p").map(|p| format!("true with probability {p}")),
+        "choice" => m.get("values").and_then(Value::as_array).map(|values| {
+            let names: Vec<String> = values.iter().map(json_plain).collect();
+            match m.get("weights").and_then(Value::as_array) {
+                Some(w) if !w.is_empty() => {
+                    let w: Vec<String> = w.iter().map(json_plain).collect();
+                    format!("one of {} (weights {})", names.join(", "), w.join(", "))
+                }
+                _ => format!("one of {}, equally likely", names.join(", ")),
+            }
+        }),
+        _ => None,
+    };
+    // Any other kind (lognormal: its parameters are ln x's, no unit) or
+    // key: the kind and its parameters as written.
+    made.unwrap_or_else(|| {
+        let params: Vec<String> = m
+            .iter()
+            .filter(|(k, _)| *k != "dist")
+            .map(|(k, v)| format!("{k} {}", json_plain(v)))
+            .collect();
+        format!("{kind}, {}", params.join(", "))
+    })
+}
+
+/// A JSON value as plain text: strings unquoted, numbers as written.
+fn json_plain(v: &Value) -> String {
+    match v {
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
 fn json_text(v: &Value) -> String {
     match v {
         Value::String(s) => s.clone(),
@@ -764,13 +837,21 @@ fn study_section(h: &mut String, s: &Value) {
     h.push_str("</table></div>\n");
     if let Some(varied) = s.get("varied").and_then(Value::as_array) {
         h.push_str("<h3>Varied parameters</h3>\n<table><tr><th>parameter</th><th>distribution</th><th>clamped scenarios</th></tr>\n");
+        let model = ModelKind::named_or_crash(s.get("model").and_then(Value::as_str));
         for v in varied {
             let name = v.get("name").map_or("?".into(), json_text);
-            let dist = v.get("distribution").map_or("?".into(), |d| d.to_string());
+            let unit = model
+                .params()
+                .iter()
+                .find(|p| p.name == name)
+                .map_or("", |p| p.unit);
+            let dist = v
+                .get("distribution")
+                .map_or("?".into(), |d| distribution_text(d, unit));
             let clamped = v.get("clamped_scenarios").map_or("0".into(), json_text);
             let _ = writeln!(
                 h,
-                "<tr><td><code>{}</code></td><td><code>{}</code></td><td class=\"n\">{}</td></tr>",
+                "<tr><td><code>{}</code></td><td>{}</td><td class=\"n\">{}</td></tr>",
                 esc(&name),
                 esc(&dist),
                 esc(&clamped)

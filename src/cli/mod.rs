@@ -659,6 +659,7 @@ fn print_outcome(specs: &[OutputSpec], values: &[f64]) -> Result<ExitCode> {
 }
 
 fn write_trace(path: &Path, columns: &[&str], rows: &[Vec<f64>]) -> Result<()> {
+    let time = columns.iter().position(|c| *c == "time_s");
     write_atomically(path, |w| {
         writeln!(w, "{}", columns.join(","))?;
         for row in rows {
@@ -666,13 +667,34 @@ fn write_trace(path: &Path, columns: &[&str], rows: &[Vec<f64>]) -> Result<()> {
                 if i > 0 {
                     w.write_all(b",")?;
                 }
-                write!(w, "{v}")?;
+                if Some(i) == time {
+                    w.write_all(trace_time(*v).as_bytes())?;
+                } else {
+                    write!(w, "{v}")?;
+                }
             }
             w.write_all(b"\n")?;
         }
         Ok(())
     })?;
     Ok(())
+}
+
+/// A trace's time as people read it: the engines keep time as a running
+/// sum of steps, which drifts in the last digits (0.00009999999998328743
+/// for 0.1 ms); every step is a whole number of nanoseconds (the shortest
+/// allowed, 5 µs, included), so the time is printed to the nanosecond with
+/// trailing zeros cut: 0.0001, -0.3, 1.2345.
+fn trace_time(t_s: f64) -> String {
+    if !t_s.is_finite() {
+        return t_s.to_string();
+    }
+    let text = format!("{t_s:.9}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    match text {
+        "-0" | "" => "0".to_string(),
+        t => t.to_string(),
+    }
 }
 
 /// The trace plot's panels: what a crash engineer reads first, in order.

@@ -1315,15 +1315,21 @@ fn csv_row(
 
 /// Appends an output value as text: labels by name, booleans as
 /// `true`/`false`, numbers in the shortest form that reads back exactly
-/// (as f32 when the run was f32).
+/// (as f32 when the run was f32), a whole number with `.0` so that a column
+/// of them (an output that is 0 in every scenario) reads as floats, not
+/// integers, in pandas and the like.
 pub(crate) fn write_output(line: &mut String, spec: &OutputSpec, v: f64, f32_out: bool) {
     match spec.kind {
         OutputKind::Real => {
+            let written = if f32_out { f64::from(v as f32) } else { v };
             let _ = if f32_out {
                 write!(line, "{}", v as f32)
             } else {
                 write!(line, "{v}")
             };
+            if written.is_finite() && written.fract() == 0.0 {
+                line.push_str(".0");
+            }
         }
         OutputKind::Bool => line.push_str(if v != 0.0 { "true" } else { "false" }),
         OutputKind::Label(labels) => match label_of(labels, v) {

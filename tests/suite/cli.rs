@@ -696,6 +696,14 @@ fn simulate_trace_and_plot() {
     for row in &rows {
         assert_eq!(row.split(',').count(), TRACE_COLUMNS.len());
     }
+    // Time on the step grid, printed cleanly (the running sum of steps
+    // printed as 0.00009999999998328743 before): 0.0001, 0.0002, ...
+    let times: Vec<&str> = rows.iter().map(|r| r.split(',').next().unwrap()).collect();
+    assert_eq!(&times[..3], ["0.0001", "0.0002", "0.0003"]);
+    for t in &times {
+        let decimals = t.split_once('.').map_or(0, |(_, d)| d.len());
+        assert!(decimals <= 4, "time {t} off the 0.1 ms grid as printed");
+    }
     assert!(sb.read("trace.svg").contains("<svg"));
     #[cfg(unix)]
     for name in ["trace.csv", "trace.svg"] {

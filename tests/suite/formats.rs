@@ -94,16 +94,28 @@ fn read_parquet(
     (schema, batches, kv)
 }
 
+/// A float as scenarios.csv writes an output: shortest round trip, a
+/// whole number with `.0`.
+fn float_cell<F: std::fmt::Display + Into<f64> + Copy>(x: F) -> String {
+    let v: f64 = x.into();
+    if v.is_finite() && v.fract() == 0.0 {
+        format!("{x}.0")
+    } else {
+        x.to_string()
+    }
+}
+
 /// The cell text scenarios.csv has for row `r` of `column`: what the
 /// typed value must equal.
-fn cell(column: &dyn Array, r: usize) -> String {
+fn cell(column: &dyn Array, r: usize, output: bool) -> String {
     if column.is_null(r) {
         return String::new();
     }
     match column.data_type() {
         DataType::UInt64 => column.as_primitive::<UInt64Type>().value(r).to_string(),
-        DataType::Float64 => column.as_primitive::<Float64Type>().value(r).to_string(),
-        DataType::Float32 => column.as_primitive::<Float32Type>().value(r).to_string(),
+        DataType::Float64 if !output => column.as_primitive::<Float64Type>().value(r).to_string(),
+        DataType::Float64 => float_cell(column.as_primitive::<Float64Type>().value(r)),
+        DataType::Float32 => float_cell(column.as_primitive::<Float32Type>().value(r)),
         DataType::Boolean => column.as_boolean().value(r).to_string(),
         DataType::Utf8 => column.as_string::<i32>().value(r).to_string(),
         other => panic!("a column of type {other}"),
@@ -143,7 +155,13 @@ fn a_parquet_run_holds_the_csv_runs_cells_typed_with_units_and_the_study() {
                 for r in 0..b.num_rows() {
                     let want = rows[r0 + r][c];
                     missing += usize::from(want.is_empty());
-                    assert_eq!(cell(col.as_ref(), r), want, "{name}, row {}", r0 + r);
+                    let output = c > study.varied.len();
+                    assert_eq!(
+                        cell(col.as_ref(), r, output),
+                        want,
+                        "{name}, row {}",
+                        r0 + r
+                    );
                 }
             }
             r0 += b.num_rows();
@@ -276,6 +294,58 @@ fn parquet_and_none_are_refused_where_only_csv_works() {
             assert!(
                 files_in(&sb.path("res")).is_empty(),
                 "{args:?}: nothing written"
+            );
+        }
+    }
+}
+
+#[test]
+fn an_output_that_is_zero_in_every_scenario_is_written_as_floats() {
+    // Two steps of 0.5 ms from rest: some outputs (the torso's flexion,
+    // the head's peak acceleration) are still exactly 0 in every scenario.
+    let text = STUDY.replace(
+        "sim_duration_ms = 250\nsettle_ms = 20",
+        "sim_duration_ms = 1\nsettle_ms = 0\ndt_ms = 0.5",
+    );
+    let study =
+        Study::from_toml_str(&text, "zero.toml", std::path::Path::new("."), "zero").unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    run(&study, dir.path(), ScenarioFormat::Csv, Precision::F64);
+    let csv = std::fs::read_to_string(dir.path().join("scenarios.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let column = |name: &str| {
+        let c = header.iter().position(|h| *h == name).unwrap();
+        rows.iter().map(move |r| r[c])
+    };
+    let zero_columns: Vec<&str> = chairsim::models::crash::CRASH_OUTPUTS
+        .iter()
+        .filter(|o| o.kind == chairsim::registry::OutputKind::Real && header.contains(&o.name))
+        .filter(|o| column(o.name).all(|c| c.parse::<f64>() == Ok(0.0)))
+        .map(|o| o.name)
+        .collect();
+    assert!(
+        !zero_columns.is_empty(),
+        "some output is 0 in every scenario"
+    );
+    for name in &zero_columns {
+        assert!(column(name).all(|c| c == "0.0"), "{name}");
+    }
+    // Every real output's cells are floats to a reader that infers types:
+    // a fraction, an exponent, a non-finite value or empty (missing).
+    for o in chairsim::models::crash::CRASH_OUTPUTS {
+        if o.kind != chairsim::registry::OutputKind::Real || !header.contains(&o.name) {
+            continue;
+        }
+        for c in column(o.name) {
+            assert!(
+                c.is_empty()
+                    || c.contains(['.', 'e', 'E'])
+                    || c.contains("NaN")
+                    || c.contains("inf"),
+                "{}: cell `{c}` reads as an integer",
+                o.name
             );
         }
     }
