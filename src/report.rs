@@ -95,7 +95,7 @@ pub fn write_report_into(dir: &Path, into: &Path, ranking: Option<&Ranking>) -> 
 pub fn run_with_report(
     study: &crate::study::Study,
     opts: &crate::run::RunOptions,
-    progress: &(dyn Fn(u64) + Sync),
+    progress: &dyn Fn(u64),
 ) -> Result<(crate::run::RunResult, Option<PathBuf>)> {
     let out = OutDir::acquire(&opts.out_dir)?;
     let engine = crate::run::Engine::for_study(study, opts.backend, opts.precision)?;
@@ -133,7 +133,7 @@ pub fn merge_with_report(
 pub fn run_ranking_with_report(
     study: &Study,
     opts: &ranking::RunOptions,
-    progress: &(dyn Fn(u64, u64) + Sync),
+    progress: &dyn Fn(u64, u64),
 ) -> Result<(ranking::RunResult, PathBuf)> {
     let path = opts.out_dir.join("report.html");
     let run = ranking::run_ranking(study, opts, progress, &|f: &Finished<'_>| {
@@ -392,50 +392,28 @@ impl RowFile<'_> {
                 let mut columns: Vec<usize> = wanted.iter().map(|w| w.0).collect();
                 columns.extend(status);
                 let reader = self.parquet_reader(&columns)?;
+                use arrow_array::types::{Float32Type, Float64Type, UInt64Type};
+                /// A numeric column as f64 per row (NaN for null).
+                fn numbers<P: arrow_array::ArrowPrimitiveType>(
+                    a: &ArrayRef,
+                    to_f64: impl Fn(P::Native) -> f64,
+                ) -> Vec<f64> {
+                    let a = a.as_primitive::<P>();
+                    (0..a.len())
+                        .map(|i| {
+                            if a.is_null(i) {
+                                f64::NAN
+                            } else {
+                                to_f64(a.value(i))
+                            }
+                        })
+                        .collect()
+                }
                 // A column as f64 values per row (NaN for null or a label
                 // not in `labels`).
                 let values = |a: &ArrayRef, labels: Option<&Vec<String>>| -> Result<Vec<f64>> {
                     let n = a.len();
                     let v: Vec<f64> = match a.data_type() {
-                        DataType::Float64 => {
-                            let a = a.as_primitive::<arrow_array::types::Float64Type>();
-                            (0..n)
-                                .map(|i| if a.is_null(i) { f64::NAN } else { a.value(i) })
-                                .collect()
-                        }
-                        DataType::Float32 => {
-                            let a = a.as_primitive::<arrow_array::types::Float32Type>();
-                            (0..n)
-                                .map(|i| {
-                                    if a.is_null(i) {
-                                        f64::NAN
-                                    } else {
-                                        f64::from(a.value(i))
-                                    }
-                                })
-                                .collect()
-                        }
-                        DataType::UInt64 => {
-                            let a = a.as_primitive::<arrow_array::types::UInt64Type>();
-                            (0..n)
-                                .map(|i| {
-                                    if a.is_null(i) {
-                                        f64::NAN
-                                    } else {
-                                        a.value(i) as f64
-                                    }
-                                })
-                                .collect()
-                        }
-                        DataType::Boolean => {
-                            let a = a.as_boolean();
-                            (0..n)
-                                .map(|i| match (a.is_null(i), a.value(i)) {
-                                    (true, _) => f64::NAN,
-                                    (false, b) => f64::from(u8::from(b)),
-                                })
-                                .collect()
-                        }
                         DataType::Utf8 => {
                             let a = a.as_string::<i32>();
                             (0..n)
@@ -443,6 +421,18 @@ impl RowFile<'_> {
                                     (true, _) => f64::NAN,
                                     (false, Some(l)) => label_value(l, a.value(i)),
                                     (false, None) => a.value(i).parse().unwrap_or(f64::NAN),
+                                })
+                                .collect()
+                        }
+                        DataType::Float64 => numbers::<Float64Type>(a, |x| x),
+                        DataType::Float32 => numbers::<Float32Type>(a, f64::from),
+                        DataType::UInt64 => numbers::<UInt64Type>(a, |x| x as f64),
+                        DataType::Boolean => {
+                            let a = a.as_boolean();
+                            (0..n)
+                                .map(|i| match (a.is_null(i), a.value(i)) {
+                                    (true, _) => f64::NAN,
+                                    (false, b) => f64::from(u8::from(b)),
                                 })
                                 .collect()
                         }

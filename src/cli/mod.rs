@@ -348,6 +348,7 @@ fn run_cmd(args: RunArgs) -> Result<ExitCode> {
             None => dir,
         }
     });
+    let activity = std::sync::Arc::new(std::sync::atomic::AtomicU64::new(0));
     let opts = RunOptions {
         out_dir,
         samples: args.samples,
@@ -358,6 +359,7 @@ fn run_cmd(args: RunArgs) -> Result<ExitCode> {
         shard: args.shard,
         resume: args.resume,
         format: args.format.into(),
+        activity: Some(activity.clone()),
         ..Default::default()
     };
     if study.is_ranking() && opts.shard.is_none() {
@@ -382,7 +384,13 @@ fn run_cmd(args: RunArgs) -> Result<ExitCode> {
     };
     // The report goes in place with the run's files, as one set (a shard's
     // would show a slice: `merge` writes the whole one).
-    let result = chairsim::report::run_with_report(&study, &opts, &|done| bar.set_position(done));
+    let result = with_activity(&bar, &activity, || {
+        chairsim::report::run_with_report(&study, &opts, &|done| {
+            if done > bar.position() {
+                bar.set_position(done);
+            }
+        })
+    });
     bar.finish_and_clear();
     let (r, report) = result?;
     let mut err = std::io::stderr().lock();
@@ -391,6 +399,36 @@ fn run_cmd(args: RunArgs) -> Result<ExitCode> {
         let _ = writeln!(err, "  wrote {}", p.display());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Runs `work` while a thread moves `bar` on to the scenarios the workers
+/// have simulated (`activity`, [`RunOptions::activity`]) between the
+/// chunk-by-chunk updates of the written count, so a run shorter than one
+/// chunk still moves and has an ETA. The bar never moves back.
+pub(crate) fn with_activity<R>(
+    bar: &indicatif::ProgressBar,
+    activity: &std::sync::atomic::AtomicU64,
+    work: impl FnOnce() -> R,
+) -> R {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    if bar.is_hidden() {
+        return work();
+    }
+    let done = AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        scope.spawn(|| {
+            while !done.load(Ordering::Relaxed) {
+                let simulated = activity.load(Ordering::Relaxed);
+                if simulated > bar.position() {
+                    bar.set_position(simulated.min(bar.length().unwrap_or(u64::MAX)));
+                }
+                std::thread::sleep(std::time::Duration::from_millis(100));
+            }
+        });
+        let r = work();
+        done.store(true, Ordering::Relaxed);
+        r
+    })
 }
 
 // ---------------------------------------------------------------------------

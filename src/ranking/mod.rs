@@ -1225,12 +1225,12 @@ impl RankingHooks<'_> {
 /// `--resume` ([`RunOptions::resume`]) goes on from a checkpoint as for
 /// any study; a shard ([`RunOptions::shard`]) is run with
 /// [`crate::run::run_study`] and ranked after [`merge_ranked`].
-/// `progress(done, most)` is called as [`crate::run::run_study`]'s
-/// `progress` is (`most`: the scenarios of the largest N).
+/// `progress(done, most)` is called on the calling thread after each chunk
+/// (`most`: the scenarios of the largest N).
 pub fn run_ranking(
     study: &Study,
     opts: &RunOptions,
-    progress: &(dyn Fn(u64, u64) + Sync),
+    progress: &dyn Fn(u64, u64),
     beside: &Beside<'_>,
 ) -> Result<RunResult> {
     if !study.is_ranking() {

@@ -43,6 +43,7 @@ pub mod source;
 use std::fmt::Write as _;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
@@ -357,6 +358,12 @@ pub struct RunOptions {
     /// The per-scenario file. Only CSV can be resumed or sharded, and a
     /// ranking design's rows are always CSV (its ranking reads them back).
     pub format: ScenarioFormat,
+    /// A counter the workers add each scenario to as they finish
+    /// simulating it (on the GPU engine, each batch), before its chunk is
+    /// written: for a progress display that moves within a chunk (a run of
+    /// fewer than 4096 scenarios has one). `progress` stays the count of
+    /// scenarios written.
+    pub activity: Option<std::sync::Arc<AtomicU64>>,
 }
 
 impl Default for RunOptions {
@@ -373,6 +380,7 @@ impl Default for RunOptions {
             layout: Layout::default(),
             checkpoint_every: Duration::from_secs(1),
             format: ScenarioFormat::Csv,
+            activity: None,
         }
     }
 }
@@ -590,8 +598,8 @@ const CPU_BATCH_CHUNKS: u64 = 8;
 /// Simulates the scenarios `range` of `source` chunk by chunk (the chunks
 /// of `plan`; the range starts on a chunk boundary), folding each chunk
 /// into `fold` and handing it to `sink`, in index order; `progress` gets
-/// the scenarios simulated so far, from the worker that finished some
-/// (never less than the last count it got). The caller closes the last, ragged block. With
+/// the scenarios folded and `activity`, if any, each task's scenarios as a
+/// worker finishes them. The caller closes the last, ragged block. With
 /// `gpu` (and `T = f32`) the parameters are sampled on the CPU and
 /// simulated on the device, up to [`GPU_CHUNKS`] chunks per batch; the
 /// chunks and what is done with them are the same.
@@ -605,26 +613,18 @@ fn execute<T: BatchReal>(
     pool: &rayon::ThreadPool,
     gpu: Kernels<'_>,
     fold: &mut Fold,
-    progress: &(dyn Fn(u64) + Sync),
+    progress: &dyn Fn(u64),
+    activity: Option<&AtomicU64>,
     encode: &ChunkEncoder<'_>,
     sink: &mut ChunkSink<'_>,
 ) -> Result<()> {
     let tables = RunTables::<T>::of(study);
-    // Progress as the workers finish their tasks (a batch of long
-    // scenarios can take minutes), never moving back: the scenarios
-    // simulated so far, from whichever thread finished some.
-    let shown = std::sync::Mutex::new(fold.done());
-    let report = |now: u64| {
-        let mut s = shown.lock().unwrap_or_else(|e| e.into_inner());
-        if now > *s {
-            *s = now;
-            progress(now);
-        }
-    };
-    let counter = std::sync::atomic::AtomicU64::new(fold.done());
+    // The workers count what they finish (a batch of long scenarios can
+    // take minutes before its first chunk is written).
     let simulated = |k: usize| {
-        let k = k as u64;
-        report(counter.fetch_add(k, std::sync::atomic::Ordering::Relaxed) + k);
+        if let Some(a) = activity {
+            a.fetch_add(k as u64, Ordering::Relaxed);
+        }
     };
     let span = match gpu.batch_size(study.model) {
         Some(b) => (b as u64 / chunk_size).clamp(1, GPU_CHUNKS),
@@ -675,6 +675,7 @@ fn execute<T: BatchReal>(
         for (c, (totals, encoded)) in chunks.iter().zip(prepared) {
             let closed = fold.absorb(&totals);
             sink(c.start, rows_of(c), encoded, closed.as_ref(), fold)?;
+            progress(fold.done());
         }
         Ok(())
     };
@@ -769,6 +770,7 @@ pub fn run_in_memory_on(
             engine.cpu_kernels(),
             &mut fold,
             &|_| {},
+            None,
             &|_, _| Encoded::Nothing,
             &mut sink,
         )?,
@@ -782,6 +784,7 @@ pub fn run_in_memory_on(
             gpu,
             &mut fold,
             &|_| {},
+            None,
             &|_, _| Encoded::Nothing,
             &mut sink,
         )?,
@@ -809,15 +812,11 @@ pub fn run_in_memory_on(
 
 /// Runs a study: writes `scenarios.csv` and `summary.json` into
 /// `opts.out_dir`, which this process holds for the run and which gets
-/// them as one set ([`crate::run::outdir`]). `progress` is called, from
-/// any of the run's threads, with the number of scenarios simulated so far
-/// each time a worker finishes a task of them (a few dozen scenarios on
-/// the CPU, a batch on the GPU), never with a smaller number than before.
-pub fn run_study(
-    study: &Study,
-    opts: &RunOptions,
-    progress: &(dyn Fn(u64) + Sync),
-) -> Result<RunResult> {
+/// them as one set ([`crate::run::outdir`]). `progress` is called on the
+/// calling thread with the number of scenarios done (written and
+/// checkpointed) after each chunk; [`RunOptions::activity`] counts them
+/// sooner, as they are simulated.
+pub fn run_study(study: &Study, opts: &RunOptions, progress: &dyn Fn(u64)) -> Result<RunResult> {
     let engine = Engine::for_study(study, opts.backend, opts.precision)?;
     run_study_on(study, opts, &engine, progress)
 }
@@ -829,7 +828,7 @@ pub fn run_study_on(
     study: &Study,
     opts: &RunOptions,
     engine: &Engine,
-    progress: &(dyn Fn(u64) + Sync),
+    progress: &dyn Fn(u64),
 ) -> Result<RunResult> {
     let out = OutDir::acquire(&opts.out_dir)?;
     let result = run_study_staged(study, opts, engine, progress, &out)?;
@@ -844,7 +843,7 @@ pub fn run_study_staged(
     study: &Study,
     opts: &RunOptions,
     engine: &Engine,
-    progress: &(dyn Fn(u64) + Sync),
+    progress: &dyn Fn(u64),
     out: &OutDir,
 ) -> Result<RunResult> {
     run_with_hooks(study, opts, engine, progress, &mut NoHooks, out.staging())
@@ -887,7 +886,7 @@ pub(crate) fn run_with_hooks(
     study: &Study,
     opts: &RunOptions,
     engine: &Engine,
-    progress: &(dyn Fn(u64) + Sync),
+    progress: &dyn Fn(u64),
     hooks: &mut dyn RunHooks,
     stage: &Path,
 ) -> Result<RunResult> {
@@ -974,7 +973,7 @@ fn run_into(
     study: &Study,
     opts: &RunOptions,
     engine: &Engine,
-    progress: &(dyn Fn(u64) + Sync),
+    progress: &dyn Fn(u64),
     hooks: &mut dyn RunHooks,
     stage: &Path,
 ) -> Result<RunResult> {
@@ -1142,6 +1141,7 @@ fn run_into(
                     engine.cpu_kernels(),
                     &mut fold,
                     progress,
+                    opts.activity.as_deref(),
                     &encode,
                     &mut sink,
                 )?,
@@ -1155,6 +1155,7 @@ fn run_into(
                     gpu,
                     &mut fold,
                     progress,
+                    opts.activity.as_deref(),
                     &encode,
                     &mut sink,
                 )?,
@@ -1371,6 +1372,23 @@ fn fixed_json(study: &Study) -> Value {
     fixed
 }
 
+/// The keys summary.json and scenarios.parquet's study share: what the
+/// study is and how it was sampled.
+fn study_keys(study: &Study, samples: u64, seed: u64) -> serde_json::Map<String, Value> {
+    let Value::Object(m) = json!({
+        "study": study.name,
+        "model": study.model.name(),
+        "source": study.source,
+        "samples": samples,
+        "seed": seed,
+        "sampler": study.sampler_name(),
+        "fixed": fixed_json(study),
+    }) else {
+        unreachable!("a JSON object literal")
+    };
+    m
+}
+
 /// What a run of `study` is, before it runs: summary.json's study keys
 /// without the results (scenarios.parquet's schema metadata).
 fn study_json(study: &Study, samples: u64, seed: u64, precision: Precision) -> Value {
@@ -1379,18 +1397,11 @@ fn study_json(study: &Study, samples: u64, seed: u64, precision: Precision) -> V
         .iter()
         .map(|v| json!({ "name": v.name, "distribution": v.written() }))
         .collect();
-    json!({
-        "study": study.name,
-        "model": study.model.name(),
-        "source": study.source,
-        "samples": samples,
-        "seed": seed,
-        "sampler": study.sampler_name(),
-        "precision": precision.name(),
-        "varied": varied,
-        "fixed": fixed_json(study),
-        "chairsim_version": env!("CARGO_PKG_VERSION"),
-    })
+    let mut m = study_keys(study, samples, seed);
+    m.insert("precision".into(), precision.name().into());
+    m.insert("varied".into(), Value::Array(varied));
+    m.insert("chairsim_version".into(), env!("CARGO_PKG_VERSION").into());
+    Value::Object(m)
 }
 
 /// The contents of summary.json for a finished run (a shard's: its own
@@ -1427,18 +1438,10 @@ fn summary_json(
             })
         })
         .collect();
-    let fixed = fixed_json(study);
     let ran = r.scenarios.end - r.scenarios.start;
-    let mut v = json!({
-        "study": study.name,
-        "model": study.model.name(),
-        "source": study.source,
-        "samples": samples,
-        "seed": seed,
-        "sampler": study.sampler_name(),
+    let run_keys = json!({
         "outputs": outputs.iter().map(|&o| study.output_specs()[o].name).collect::<Vec<_>>(),
         "varied": varied,
-        "fixed": fixed,
         "summary": selected_summary(outputs, summary),
         "manifest": {
             "chairsim_version": env!("CARGO_PKG_VERSION"),
@@ -1457,6 +1460,11 @@ fn summary_json(
             "scenario_steps_per_s": scenario_steps as f64 / wall_s.max(1e-12),
         },
     });
+    let mut keys = study_keys(study, samples, seed);
+    if let Value::Object(run_keys) = run_keys {
+        keys.extend(run_keys);
+    }
+    let mut v = Value::Object(keys);
     // A ranking study's design and the groups it moved together.
     if let (Some(d), Value::Object(m)) = (&r.design, &mut v) {
         let groups: Vec<Value> = study

@@ -234,6 +234,15 @@ fn a_summary_only_run_gives_the_csv_runs_summary_and_a_report() {
     // parquet run's report draws what the CSV run's does.
     let none = sb.read("none/report.html");
     assert!(none.contains("--format none"), "the report says why");
+    // The varied parameters read as text with units, not JSON.
+    for text in [
+        "uniform, 0.2 to 1.5 m",
+        "true with probability 0.5",
+        "one of half_sine, trapezoid, equally likely",
+    ] {
+        assert!(none.contains(text), "no `{text}` in the report");
+    }
+    assert!(!none.contains("&quot;dist&quot;"), "a distribution as JSON");
     let distributions = &none[none.find("<h2>Output distributions</h2>").unwrap()..];
     assert!(!distributions.contains("<svg"), "no rows, no histograms");
     let strip = |d: &str| {
