@@ -296,17 +296,23 @@ impl RowFile<'_> {
             .from_reader(std::io::BufReader::with_capacity(1 << 20, file)))
     }
 
+    /// The Parquet file opened, its footer read.
+    fn parquet_builder(
+        &self,
+    ) -> Result<parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder<std::fs::File>> {
+        let path = self.path();
+        let file = std::fs::File::open(path).map_err(|e| Error::unreadable(path, e))?;
+        parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file)
+            .map_err(|e| self.parquet_error(e))
+    }
+
     fn parquet_reader(
         &self,
         columns: &[usize],
     ) -> Result<parquet::arrow::arrow_reader::ParquetRecordBatchReader> {
-        use parquet::arrow::ProjectionMask;
-        use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-        let path = self.path();
-        let file = std::fs::File::open(path).map_err(|e| Error::unreadable(path, e))?;
-        let b =
-            ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| self.parquet_error(e))?;
-        let mask = ProjectionMask::roots(b.parquet_schema(), columns.iter().copied());
+        let b = self.parquet_builder()?;
+        let mask =
+            parquet::arrow::ProjectionMask::roots(b.parquet_schema(), columns.iter().copied());
         b.with_projection(mask)
             .with_batch_size(8192)
             .build()
@@ -324,11 +330,8 @@ impl RowFile<'_> {
                     .map(|h| h.trim().to_string())
                     .collect())
             }
-            RowFile::Parquet(path) => {
-                use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-                let file = std::fs::File::open(path).map_err(|e| Error::unreadable(path, e))?;
-                let b = ParquetRecordBatchReaderBuilder::try_new(file)
-                    .map_err(|e| self.parquet_error(e))?;
+            RowFile::Parquet(_) => {
+                let b = self.parquet_builder()?;
                 Ok(b.schema()
                     .fields()
                     .iter()

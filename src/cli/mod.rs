@@ -405,7 +405,7 @@ fn run_cmd(args: RunArgs) -> Result<ExitCode> {
 /// have simulated (`activity`, [`RunOptions::activity`]) between the
 /// chunk-by-chunk updates of the written count, so a run shorter than one
 /// chunk still moves and has an ETA. The bar never moves back.
-pub(crate) fn with_activity<R>(
+fn with_activity<R>(
     bar: &indicatif::ProgressBar,
     activity: &std::sync::atomic::AtomicU64,
     work: impl FnOnce() -> R,

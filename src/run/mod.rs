@@ -1050,18 +1050,17 @@ fn run_into(
         )?;
         (Some(p), fold, range.start)
     };
-    let schema = parquet::schema(
-        study,
-        &outputs,
-        f32_out,
-        &study_json(study, samples, seed, opts.precision),
-    );
-    let mut columns = match format {
-        ScenarioFormat::Parquet => Some(parquet::ParquetRows::create(
+    // The Parquet columns, built once for the file and every batch.
+    let schema = (format == ScenarioFormat::Parquet).then(|| {
+        let about = study_json(study, samples, seed, opts.precision);
+        parquet::schema(study, &outputs, f32_out, &about)
+    });
+    let mut columns = match &schema {
+        Some(schema) => Some(parquet::ParquetRows::create(
             &stage.join(parquet::FILE),
-            &schema,
+            schema,
         )?),
-        _ => None,
+        None => None,
     };
     let discard = |partial: Option<Partial>| {
         if let Some(p) = partial {
@@ -1088,7 +1087,12 @@ fn run_into(
                 Encoded::Csv(text.into_bytes())
             }
             ScenarioFormat::Parquet => Encoded::Columns(parquet::batch(
-                &schema, study, &outputs, first, rows, f32_out,
+                schema.as_ref().expect("a Parquet run's schema"),
+                study,
+                &outputs,
+                first,
+                rows,
+                f32_out,
             )),
             ScenarioFormat::None => Encoded::Nothing,
         };
@@ -1322,11 +1326,12 @@ fn csv_row(
 pub(crate) fn write_output(line: &mut String, spec: &OutputSpec, v: f64, f32_out: bool) {
     match spec.kind {
         OutputKind::Real => {
-            let written = if f32_out { f64::from(v as f32) } else { v };
-            let _ = if f32_out {
-                write!(line, "{}", v as f32)
+            let written = if f32_out {
+                let _ = write!(line, "{}", v as f32);
+                f64::from(v as f32)
             } else {
-                write!(line, "{v}")
+                let _ = write!(line, "{v}");
+                v
             };
             if written.is_finite() && written.fract() == 0.0 {
                 line.push_str(".0");

@@ -960,17 +960,13 @@ fn outputs_lists_every_output_with_unit_kind_and_meaning() {
         ("ride", chairsim::models::ride::RIDE_OUTPUTS),
     ] {
         let sb = Sandbox::new();
-        let out = sb
-            .cmd()
-            .args(["outputs", "--model", model, "--json"])
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let list: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        // `stdout` of the command, which must succeed.
+        let stdout = |args: &[&str]| {
+            let out = sb.cmd().args(args).assert().success();
+            out.get_output().stdout.clone()
+        };
+        let list: serde_json::Value =
+            serde_json::from_slice(&stdout(&["outputs", "--model", model, "--json"])).unwrap();
         let list = list.as_array().unwrap();
         assert_eq!(list.len(), registry.len(), "{model}");
         for (o, spec) in list.iter().zip(registry) {
@@ -979,13 +975,7 @@ fn outputs_lists_every_output_with_unit_kind_and_meaning() {
             assert!(!o["doc"].as_str().unwrap().is_empty());
             assert!(["real", "bool", "label"].contains(&o["kind"].as_str().unwrap()));
         }
-        let text = sb
-            .cmd()
-            .args(["outputs", "--model", model])
-            .output()
-            .unwrap();
-        assert!(text.status.success());
-        let text = String::from_utf8(text.stdout).unwrap();
+        let text = String::from_utf8(stdout(&["outputs", "--model", model])).unwrap();
         assert!(text.starts_with("name"), "{text}");
         assert_eq!(text.lines().count(), registry.len() + 1, "{model}");
     }
