@@ -47,19 +47,22 @@ pub struct ReportInput<'a> {
     pub scenarios: Option<&'a Path>,
     /// The varied parameters (labels of choice factors).
     pub space: &'a Space,
-    /// The ranking, if the run is ranked.
-    pub ranking: Option<&'a Ranking>,
+    /// The rankings of the run: its design's (a ranking run's) and those
+    /// `chairsim rank` added, in [`Method::ALL`] order. A Monte Carlo run's
+    /// report ranks its factors by [`Method::GivenData`] whether or not it
+    /// is among them ([`default_ranking`]).
+    pub rankings: &'a [Ranking],
 }
 
 /// Writes `dir/report.html` from `dir/summary.json` and
-/// `dir/scenarios.csv`, with `ranking` if given. Returns the path.
-pub fn write_report(dir: &Path, ranking: Option<&Ranking>) -> Result<PathBuf> {
-    write_report_into(dir, dir, ranking)
+/// `dir/scenarios.csv`, with `rankings`. Returns the path.
+pub fn write_report(dir: &Path, rankings: &[Ranking]) -> Result<PathBuf> {
+    write_report_into(dir, dir, rankings)
 }
 
 /// [`write_report`] of the run in `dir`, written to `into/report.html`
 /// (a results directory's staging directory, [`crate::run::outdir`]).
-pub fn write_report_into(dir: &Path, into: &Path, ranking: Option<&Ranking>) -> Result<PathBuf> {
+pub fn write_report_into(dir: &Path, into: &Path, rankings: &[Ranking]) -> Result<PathBuf> {
     let summary_path = dir.join("summary.json");
     let text =
         std::fs::read_to_string(&summary_path).map_err(|e| Error::unreadable(&summary_path, e))?;
@@ -79,7 +82,7 @@ pub fn write_report_into(dir: &Path, into: &Path, ranking: Option<&Ranking>) -> 
         summary: &summary,
         scenarios: rows.as_deref(),
         space: &info.space,
-        ranking,
+        rankings,
     })?;
     let path = into.join("report.html");
     write_atomically(&path, |w| w.write_all(html.as_bytes()))?;
@@ -101,7 +104,7 @@ pub fn run_with_report(
     let engine = crate::run::Engine::for_study(study, opts.backend, opts.precision)?;
     let run = crate::run::run_study_staged(study, opts, &engine, progress, &out)?;
     let report = if run.shard.is_none() {
-        write_report(out.staging(), None)?;
+        write_report(out.staging(), &[])?;
         Some(opts.out_dir.join("report.html"))
     } else {
         None
@@ -120,7 +123,7 @@ pub fn merge_with_report(
     let mut ranked = None;
     let merged = crate::run::shard::merge_shards_with(dirs, out, &mut |staging: &Path| {
         ranked = ranking::rank_merged(staging)?.map(|(_, r)| r);
-        write_report(staging, ranked.as_ref())?;
+        write_report(staging, ranked.as_slice())?;
         Ok(())
     })?;
     Ok((merged, ranked, out.join("report.html")))
@@ -141,7 +144,7 @@ pub fn run_ranking_with_report(
             summary: f.summary,
             scenarios: Some(f.scenarios),
             space: f.space,
-            ranking: Some(f.ranking),
+            rankings: std::slice::from_ref(f.ranking),
         })?;
         let report_path = f.dir.join("report.html");
         let mut file = AtomicFile::create(&report_path)?;
@@ -171,6 +174,10 @@ struct Columns {
     /// [`SCATTER_POINTS`].
     sample_rows: Vec<usize>,
     rows: usize,
+    /// Per column, its values on the ok rows among the file's first
+    /// [`RANK_ROWS`] (the default ranking's data: the factors' and the
+    /// headline outputs' columns; the others' are empty).
+    ranked: Vec<Vec<f64>>,
 }
 
 impl Columns {
@@ -186,6 +193,12 @@ impl Columns {
         self.index(name).map(|i| self.samples[i].as_slice())
     }
 }
+
+/// The default ranking of a Monte Carlo report uses the file's first
+/// `RANK_ROWS` rows (the rows are independent draws, or a quasi-random
+/// sequence whose first 2^16 points are as even as any), which bounds its
+/// memory (a few tens of MB) and time (seconds) whatever the run's size.
+pub const RANK_ROWS: usize = 1 << 16;
 
 /// Bins of `HIST_BINS` over the range of a column's finite values.
 const HIST_BINS: usize = 30;
@@ -341,7 +354,7 @@ impl RowFile<'_> {
         }
     }
 
-    /// One pass over the rows: `each(ok_row, values)` for the rows whose
+    /// One pass over the rows: `each(ok_row, file_row, values)` for the rows whose
     /// `status` (column `status`, if any) is ok, with the `wanted` columns'
     /// values as f32 (NaN where missing or not a number); returns the row
     /// count.
@@ -349,7 +362,7 @@ impl RowFile<'_> {
         &self,
         status: Option<usize>,
         wanted: &[Wanted],
-        each: &mut dyn FnMut(usize, &[f64]),
+        each: &mut dyn FnMut(usize, usize, &[f64]),
     ) -> Result<usize> {
         let mut rows = 0;
         let mut ok = 0;
@@ -382,7 +395,7 @@ impl RowFile<'_> {
                         };
                         *v = f64::from(x as f32);
                     }
-                    each(ok, &vals);
+                    each(ok, rows - 1, &vals);
                     ok += 1;
                 }
             }
@@ -480,7 +493,7 @@ impl RowFile<'_> {
                         for (c, v) in cols.iter().zip(vals.iter_mut()) {
                             *v = f64::from(c[r] as f32);
                         }
-                        each(ok, &vals);
+                        each(ok, rows - 1, &vals);
                         ok += 1;
                     }
                 }
@@ -508,6 +521,7 @@ fn read_columns(path: Option<&Path>, space: &Space, outputs: &[String]) -> Resul
             samples: Vec::new(),
             sample_rows: Vec::new(),
             rows: 0,
+            ranked: Vec::new(),
         });
     };
     let file = if path.extension().is_some_and(|e| e == "parquet") {
@@ -536,7 +550,7 @@ fn read_columns(path: Option<&Path>, space: &Space, outputs: &[String]) -> Resul
     // Pass 1: each column's range and the ok rows.
     let mut range = vec![(f64::INFINITY, f64::NEG_INFINITY); wanted.len()];
     let mut ok_rows: usize = 0;
-    let rows = file.scan(status, &wanted, &mut |_, vals| {
+    let rows = file.scan(status, &wanted, &mut |_, _, vals| {
         ok_rows += 1;
         for (m, &v) in range.iter_mut().zip(vals) {
             *m = min_max([m.0, m.1, v].into_iter());
@@ -550,9 +564,29 @@ fn read_columns(path: Option<&Path>, space: &Space, outputs: &[String]) -> Resul
         .collect();
     let mut samples = vec![Vec::new(); wanted.len()];
     let mut sample_rows = Vec::new();
-    file.scan(status, &wanted, &mut |i, vals| {
+    // The default ranking's columns only: the factors and the headline
+    // outputs.
+    let headlines = ranking::headline_outputs(outputs);
+    let rank_column: Vec<bool> = wanted
+        .iter()
+        .map(|(_, name, _)| {
+            space.factors.iter().any(|f| &f.name == name) || headlines.contains(name)
+        })
+        .collect();
+    let mut ranked = vec![Vec::new(); wanted.len()];
+    file.scan(status, &wanted, &mut |i, file_row, vals| {
         for (h, &v) in hists.iter_mut().zip(vals) {
             h.add(v);
+        }
+        if file_row < RANK_ROWS {
+            for ((r, &v), _) in ranked
+                .iter_mut()
+                .zip(vals)
+                .zip(&rank_column)
+                .filter(|(_, keep)| **keep)
+            {
+                r.push(v);
+            }
         }
         if i % stride == 0 {
             sample_rows.push(i);
@@ -567,6 +601,7 @@ fn read_columns(path: Option<&Path>, space: &Space, outputs: &[String]) -> Resul
         samples,
         sample_rows,
         rows,
+        ranked,
     })
 }
 
@@ -743,21 +778,133 @@ pub fn render(input: &ReportInput) -> Result<String> {
         esc(&s
             .pointer("/manifest/chairsim_version")
             .map_or("?".into(), json_text)),
-        match input.ranking {
-            Some(r) => format!(", ranked by <code>{}</code>", r.method.name()),
-            None => String::new(),
+        match input.rankings {
+            [] => String::new(),
+            r => format!(
+                ", ranked by {}",
+                r.iter()
+                    .map(|r| format!("<code>{}</code>", r.method.name()))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
         }
     );
     study_section(&mut h, s);
     probability_section(&mut h, s)?;
-    distribution_section(&mut h, s, &cols, &outputs)?;
-    if let Some(r) = input.ranking {
-        ranking_section(&mut h, s, r, &cols, input.space)?;
+    // The answer to "which factors matter" first: the Monte Carlo run's own
+    // ranking, then the design's and those `chairsim rank` added.
+    let own = if input.rankings.iter().any(|r| r.method == Method::GivenData) {
+        None
+    } else {
+        default_ranking(s, &cols, input.space)
+    };
+    match own
+        .as_ref()
+        .map(Ok)
+        .or_else(|| no_ranking_reason(s, &cols, input.space).map(Err))
+    {
+        Some(Ok(r)) => {
+            let units = r.outputs.first().map_or(0, |o| o.units);
+            let scope = (units < cols.rows).then(|| {
+                format!(
+                    "Ranked on the first {units} of the run's {} scenarios (the rows are independent draws, or quasi-random points whose first ones cover the space evenly); chairsim rank DIR --method given-data ranks all of them.",
+                    cols.rows
+                )
+            });
+            ranking_section(&mut h, s, r, &cols, input.space, scope.as_deref())?
+        }
+        Some(Err(why)) => {
+            let _ = writeln!(
+                h,
+                "<h2>Which factors matter</h2>\n<p class=\"note\">{}</p>",
+                esc(&why)
+            );
+        }
+        None => {}
     }
+    for r in input.rankings {
+        ranking_section(&mut h, s, r, &cols, input.space, None)?;
+    }
+    distribution_section(&mut h, s, &cols, &outputs)?;
     h.push_str(
         "<p class=\"note\">Written by chairsim (<code>chairsim run</code> / <code>chairsim rank</code>); every chart is inline SVG, the page loads nothing.</p>\n</body>\n</html>\n",
     );
     Ok(h)
+}
+
+/// Whether a run's report ranks its factors from its own rows: a Monte
+/// Carlo run (not a Saltelli or Morris design, which has its own ranking)
+/// that varies something.
+fn ranks_its_own_rows(s: &Value, space: &Space) -> bool {
+    let sampler = s.get("sampler").and_then(Value::as_str).unwrap_or("");
+    !matches!(sampler, "saltelli" | "morris") && space.k() > 0
+}
+
+/// The outputs a Monte Carlo report ranks: the model's headline outputs
+/// and events, among the run's columns.
+fn headline_outputs(cols: &Columns) -> Vec<String> {
+    ranking::headline_outputs(&cols.names)
+}
+
+/// Why a Monte Carlo run's report has no ranking of its own, if it has
+/// none: no per-scenario rows (`--format none`) or no headline outputs.
+fn no_ranking_reason(s: &Value, cols: &Columns, space: &Space) -> Option<String> {
+    if !ranks_its_own_rows(s, space) {
+        return None;
+    }
+    if cols.names.is_empty() {
+        return Some(
+            "This run wrote no per-scenario rows (--format none), and the ranking is computed from them: run it with --format csv or parquet to see which factors matter.".into(),
+        );
+    }
+    if headline_outputs(cols).is_empty() {
+        return Some(
+            "The run wrote none of its model's headline outputs, which the ranking ranks; add them to the study's outputs, or rank others with chairsim rank DIR --method given-data --output NAME.".into(),
+        );
+    }
+    None
+}
+
+/// A Monte Carlo run's ranking from its own rows ([`Method::GivenData`]
+/// on the first [`RANK_ROWS`] rows), for its headline outputs and events.
+fn default_ranking(s: &Value, cols: &Columns, space: &Space) -> Option<Ranking> {
+    if !ranks_its_own_rows(s, space) || cols.names.is_empty() {
+        return None;
+    }
+    let outputs = headline_outputs(cols);
+    if outputs.is_empty() {
+        return None;
+    }
+    let x: Vec<&Vec<f64>> = space
+        .factors
+        .iter()
+        .map(|f| cols.index(&f.name).map(|i| &cols.ranked[i]))
+        .collect::<Option<_>>()?;
+    let units = cols.rows.min(RANK_ROWS);
+    let ok = x.first().map_or(0, |c| c.len());
+    let mut excluded = Vec::new();
+    let data = outputs
+        .iter()
+        .map(|o| {
+            let y = &cols.ranked[cols.index(o).expect("a headline output among the columns")];
+            let keep: Vec<usize> = (0..ok).filter(|&r| y[r].is_finite()).collect();
+            excluded.push(crate::sensitivity::samples::Exclusions {
+                not_ok: units - ok,
+                missing: ok - keep.len(),
+            });
+            (
+                x.iter()
+                    .map(|c| keep.iter().map(|&r| c[r]).collect())
+                    .collect(),
+                keep.iter().map(|&r| y[r]).collect(),
+            )
+        })
+        .collect();
+    let sampler = s.get("sampler").and_then(Value::as_str).unwrap_or("");
+    let seed = s.get("seed").and_then(Value::as_u64).unwrap_or(0);
+    Some(ranking::given_data_ranking(
+        space, &outputs, data, &excluded, units, sampler, seed,
+    ))
 }
 
 fn study_section(h: &mut String, s: &Value) {
@@ -1069,6 +1216,7 @@ fn ranking_section(
     r: &Ranking,
     cols: &Columns,
     space: &Space,
+    scope: Option<&str>,
 ) -> Result<()> {
     let what = match r.method {
         Method::Sobol => {
@@ -1083,11 +1231,18 @@ fn ranking_section(
         Method::Src => {
             "standardised regression coefficients: linear influence in output standard deviations per input standard deviation; ranked by magnitude"
         }
+        Method::GivenData => {
+            "first-order Sobol' indices S1 estimated from this run's own scenarios: the share of the output's variance that each factor explains alone (the variance of the output's mean over classes of the factor's values, bias-corrected; 0 for a factor without influence, 1 for a factor that decides the output). It assumes nothing of the model (not linearity, not monotonicity) and treats choice and true/false factors as classes; a value a little below 0 (a few thousandths; on the quasi-random sobol sampler's rows down to about −(M − 1)/(n − M) for M classes of n rows) is a factor without detectable influence. PRCC beside it gives the direction (positive: more of the factor, more of the output) for the factors that have one. S1 leaves out what factors do together; a sampler = \"saltelli\" study measures that (ST)"
+        }
+    };
+    let title = match r.method {
+        Method::GivenData => "Which factors matter (given-data)".to_string(),
+        m => format!("Ranking ({})", m.name()),
     };
     let _ = writeln!(
         h,
-        "<h2>Ranking ({})</h2>\n<p>{}. Intervals: {}. Rule for failed scenarios: a {} with any scenario whose status is not ok, or with a missing value, is dropped whole and counted.</p>",
-        r.method.name(),
+        "<h2>{}</h2>\n<p>{}. Intervals: {}. Rule for failed scenarios: a {} with any scenario whose status is not ok, or with a missing value, is dropped whole and counted.</p>",
+        esc(&title),
         esc(what),
         esc(&r.intervals),
         match r.unit {
@@ -1096,6 +1251,9 @@ fn ranking_section(
             _ => "row",
         }
     );
+    if let Some(scope) = scope {
+        let _ = writeln!(h, "<p class=\"note\">{}</p>", esc(scope));
+    }
     // At a glance: the top three factors of every output.
     h.push_str("<table><tr><th>output</th><th>1st</th><th>2nd</th><th>3rd</th></tr>\n");
     for o in &r.outputs {
@@ -1125,6 +1283,25 @@ fn ranking_section(
         h.push_str("</tr>\n");
     }
     h.push_str("</table>\n");
+    let weak: Vec<&str> = r
+        .outputs
+        .iter()
+        .filter(|o| o.weakness(r.unit).is_some())
+        .map(|o| o.output.as_str())
+        .collect();
+    if !weak.is_empty() {
+        let _ = writeln!(
+            h,
+            "<p class=\"warn\">{} of {} rankings are not settled yet ({}): see each below for why and about how many {} would settle it.</p>",
+            weak.len(),
+            r.outputs.len(),
+            weak.iter()
+                .map(|o| format!("<code>{}</code>", esc(o)))
+                .collect::<Vec<_>>()
+                .join(", "),
+            esc(r.unit),
+        );
+    }
     for o in &r.outputs {
         let _ = writeln!(
             h,
@@ -1144,6 +1321,13 @@ fn ranking_section(
                 continue;
             }
         };
+        if let Some(weak) = o.weakness(r.unit) {
+            let _ = writeln!(
+                h,
+                "<p class=\"warn\">Not settled yet: {}.</p>",
+                esc(&weak.to_string())
+            );
+        }
         let main = &sets[0];
         let second = (r.method == Method::Sobol).then(|| &sets[1]);
         h.push_str(&figure(tornado_svg(
@@ -1670,7 +1854,26 @@ fn convergence_svg(
             .iter()
             .flat_map(move |p| [p.values[f], p.ci[f].low, p.ci[f].high])
     });
-    let (y0, y1) = padded(ys);
+    // The readable range: what the last point shows (estimates and
+    // intervals), widened at most by its own span on either side. Early
+    // prefixes' intervals (16 rows of PRCC: ±1; 16 base rows of ST: ±5)
+    // would otherwise flatten the curves that matter to a line; they are
+    // clipped to the range, as the caption says.
+    let last = points.last().expect("two points at least");
+    let (c0, c1) = padded(
+        top.iter()
+            .flat_map(|&f| [last.values[f], last.ci[f].low, last.ci[f].high]),
+    );
+    let (a0, a1) = padded(ys);
+    let (y0, y1) = (a0.max(c0 - (c1 - c0)), a1.min(c1 + (c1 - c0)));
+    let clipped = (y0, y1) != (a0, a1);
+    let title = if clipped {
+        format!("{title} (early intervals clipped)")
+    } else {
+        title.to_string()
+    };
+    let title = title.as_str();
+    let clip = |y: f64| y.clamp(y0, y1);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (1000, 380)).into_drawing_area();
@@ -1711,9 +1914,14 @@ fn convergence_svg(
             let mut band: Vec<(f64, f64)> = xs
                 .iter()
                 .zip(points)
-                .map(|(&x, p)| (x, p.ci[f].high))
+                .map(|(&x, p)| (x, clip(p.ci[f].high)))
                 .collect();
-            band.extend(xs.iter().zip(points).rev().map(|(&x, p)| (x, p.ci[f].low)));
+            band.extend(
+                xs.iter()
+                    .zip(points)
+                    .rev()
+                    .map(|(&x, p)| (x, clip(p.ci[f].low))),
+            );
             let band: Vec<(f64, f64)> = band.into_iter().filter(|p| p.1.is_finite()).collect();
             chart
                 .draw_series(std::iter::once(Polygon::new(
@@ -1724,7 +1932,7 @@ fn convergence_svg(
             let line: Vec<(f64, f64)> = xs
                 .iter()
                 .zip(points)
-                .map(|(&x, p)| (x, p.values[f]))
+                .map(|(&x, p)| (x, clip(p.values[f])))
                 .collect();
             chart
                 .draw_series(LineSeries::new(line.clone(), colour.stroke_width(2)))
@@ -1813,6 +2021,53 @@ mod tests {
                 assert!(svg.contains(&format!("event {k}")), "{n}: label {k}");
             }
         }
+    }
+
+    #[test]
+    fn convergence_keeps_the_settled_estimates_readable() {
+        // Early prefixes with intervals of ±5 (16 base rows of ST) around
+        // estimates that settle at 0.6 and 0.2 ± 0.02: the axis spans what
+        // the last point shows (about 0.15 to 0.65, widened by that span at
+        // most), not ±5, and the caption says the early bands are clipped.
+        let point = |n: u64, h: f64, shift: f64| ConvergencePoint {
+            n,
+            values: vec![0.6 + shift, 0.2 - shift],
+            ci: vec![
+                crate::sensitivity::Interval {
+                    low: 0.6 + shift - h,
+                    high: 0.6 + shift + h,
+                },
+                crate::sensitivity::Interval {
+                    low: 0.2 - shift - h,
+                    high: 0.2 - shift + h,
+                },
+            ],
+        };
+        let points = [
+            point(16, 5.0, 0.3),
+            point(32, 1.0, 0.1),
+            point(64, 0.2, 0.02),
+            point(128, 0.02, 0.0),
+        ];
+        let labels = ["a".to_string(), "b".to_string()];
+        let svg = convergence_svg("y: ST", "ST", "base rows", &points, &labels, &[0, 1]).unwrap();
+        assert!(svg.contains("early intervals clipped"));
+        let ticks: Vec<f64> = svg
+            .split("<text")
+            .filter_map(|t| t.split('>').nth(1)?.split('<').next()?.trim().parse().ok())
+            .filter(|v: &f64| v.fract() != 0.0 || *v < 16.0)
+            .collect();
+        assert!(!ticks.is_empty());
+        for t in &ticks {
+            assert!(
+                (-0.5..=1.3).contains(t),
+                "tick {t} outside the readable range: {ticks:?}"
+            );
+        }
+        // A curve that never leaves its range is drawn as it is.
+        let calm = [point(64, 0.05, 0.0), point(128, 0.02, 0.0)];
+        let svg = convergence_svg("y: ST", "ST", "base rows", &calm, &labels, &[0, 1]).unwrap();
+        assert!(!svg.contains("clipped"));
     }
 
     #[test]

@@ -10,7 +10,8 @@ use clap::{Args, ValueEnum};
 
 use chairsim::error::Error;
 use chairsim::ranking::{
-    Method, OutputRanking, Ranking, RunOptions, RunResult, rank_dir, write_ranking_csv,
+    Method, OutputRanking, Ranking, RunOptions, RunResult, rank_dir, rankings_beside,
+    write_ranking_csv,
 };
 use chairsim::report::{run_ranking_with_report, write_report_into};
 use chairsim::run::outdir::OutDir;
@@ -26,6 +27,9 @@ pub enum MethodArg {
     Prcc,
     /// Standardised regression coefficients (any run).
     Src,
+    /// First-order Sobol' indices from the run's own rows, with PRCC for
+    /// the direction (any run; what every Monte Carlo report shows).
+    GivenData,
 }
 
 impl From<MethodArg> for Method {
@@ -35,6 +39,7 @@ impl From<MethodArg> for Method {
             MethodArg::Morris => Method::Morris,
             MethodArg::Prcc => Method::Prcc,
             MethodArg::Src => Method::Src,
+            MethodArg::GivenData => Method::GivenData,
         }
     }
 }
@@ -46,7 +51,9 @@ pub struct RankArgs {
     pub dir: PathBuf,
     /// An output to rank the factors by (repeat, or separate by commas)
     /// [default: the study's rank_outputs; for random/lhs/sobol runs
-    /// head_excursion_m, knee_excursion_m, contact where present].
+    /// head_excursion_m, knee_excursion_m, contact where present, and with
+    /// --method given-data the headline outputs and events the report
+    /// ranks].
     #[arg(long = "output", value_name = "NAME", value_delimiter = ',')]
     pub outputs: Vec<String>,
     /// The ranking method [default: sobol for saltelli runs, morris for
@@ -222,6 +229,9 @@ pub fn write_ranking(w: &mut impl Write, r: &Ranking) -> std::io::Result<()> {
                     }
                     writeln!(w, "{line}")?;
                 }
+                if let Some(weak) = o.weakness(r.unit) {
+                    writeln!(w, "    warning: {weak}")?;
+                }
             }
         }
     }
@@ -260,7 +270,8 @@ pub fn rank_cmd(args: RankArgs) -> anyhow::Result<ExitCode> {
     let (info, ranking) = rank_dir(dir, args.method.map(Method::from), outputs)?;
     let name = ranking.method.file_name(&info.sampler);
     write_ranking_csv(&held.staging().join(&name), &ranking)?;
-    write_report_into(dir, held.staging(), Some(&ranking))?;
+    let all = rankings_beside(dir, &info, ranking.clone())?;
+    write_report_into(dir, held.staging(), &all)?;
     held.commit_adding()?;
     let path = dir.join(name);
     let report = dir.join("report.html");

@@ -109,10 +109,20 @@ pub enum Method {
     Morris,
     Prcc,
     Src,
+    /// First-order indices from the run's own rows
+    /// ([`crate::sensitivity::given_data`]), with PRCC beside them for the
+    /// direction: the ranking every Monte Carlo report shows.
+    GivenData,
 }
 
 impl Method {
-    pub const ALL: [Method; 4] = [Method::Sobol, Method::Morris, Method::Prcc, Method::Src];
+    pub const ALL: [Method; 5] = [
+        Method::Sobol,
+        Method::Morris,
+        Method::Prcc,
+        Method::Src,
+        Method::GivenData,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -120,6 +130,7 @@ impl Method {
             Method::Morris => "morris",
             Method::Prcc => "prcc",
             Method::Src => "src",
+            Method::GivenData => "given-data",
         }
     }
 
@@ -198,6 +209,20 @@ fn design_from_json(source: &str, v: &Value) -> Result<DesignInfo> {
         bootstrap_seed: u("bootstrap_seed")?,
         confidence: f("confidence")?,
     })
+}
+
+/// The models' headline outputs (shown as quantiles, then as events)
+/// among `columns`, in that order.
+pub fn headline_outputs(columns: &[String]) -> Vec<String> {
+    ModelKind::ALL
+        .into_iter()
+        .flat_map(|m| {
+            let h = m.headlines();
+            h.quantiles.into_iter().chain(h.events)
+        })
+        .filter(|n| columns.iter().any(|o| o == n))
+        .map(str::to_string)
+        .collect()
 }
 
 /// A finished run, as its summary.json describes it.
@@ -342,6 +367,13 @@ impl RunInfo {
         })
     }
 
+    /// The outputs a Monte Carlo report ranks ([`Method::GivenData`]'s
+    /// default): the models' headline outputs (quantiles, then events)
+    /// among the run's columns.
+    pub fn headline_outputs(&self) -> Vec<String> {
+        headline_outputs(&self.outputs)
+    }
+
     /// The outputs ranked when none are named: the design's, else the
     /// default rank outputs among the run's columns.
     pub fn default_rank_outputs(&self) -> Vec<String> {
@@ -387,13 +419,17 @@ impl IndexSet {
         ranks
     }
 
-    /// The indices of the values from rank 1 down.
+    /// The indices of the values from rank 1 down (a value that does not
+    /// exist, NaN, last).
     pub fn order(&self) -> Vec<usize> {
         let key = |i: usize| {
-            if self.signed {
-                self.values[i].abs()
+            let v = self.values[i];
+            if v.is_nan() {
+                f64::NEG_INFINITY
+            } else if self.signed {
+                v.abs()
             } else {
-                self.values[i]
+                v
             }
         };
         let mut order: Vec<usize> = (0..self.values.len()).collect();
@@ -432,6 +468,139 @@ impl OutputRanking {
     /// The ranked index set.
     pub fn main(&self) -> Option<&IndexSet> {
         self.indices.as_ref().ok().and_then(|v| v.first())
+    }
+
+    /// The units the estimate used.
+    pub fn used(&self) -> usize {
+        self.units.saturating_sub(self.excluded.total())
+    }
+
+    /// Why this ranking cannot bear weight, if it cannot, with the sample
+    /// count that would let it: the top factor's interval wider than its
+    /// index, or the first two factors' intervals overlapping. Intervals
+    /// shrink as 1/√N, so an interval of width w on N units reaches width v
+    /// at about N·(w/v)². `unit` names the units ("rows", "base rows").
+    pub fn weakness(&self, unit: &str) -> Option<Weakness> {
+        let m = self.main()?;
+        let order = m.order();
+        let &top = order.first()?;
+        let n = self.used() as f64;
+        let size = |i: usize| {
+            if m.signed {
+                m.values[i].abs()
+            } else {
+                m.values[i]
+            }
+        };
+        let width = |i: usize| m.ci[i].high - m.ci[i].low;
+        let (v, w) = (size(top), width(top));
+        if !(v.is_finite() && w.is_finite()) {
+            return None;
+        }
+        if v <= 0.0 || w > v {
+            return Some(Weakness {
+                message: format!(
+                    "the intervals are wider than the indices they rank: the top factor `{}` has {} {} with a {:.0} % interval {} wide",
+                    m.labels[top],
+                    m.name,
+                    short(m.values[top]),
+                    100.0 * CONFIDENCE,
+                    short(w),
+                ),
+                needed: (v > 0.0).then(|| (n * (w / v).powi(2)).ceil()),
+                unit: unit.to_string(),
+            });
+        }
+        let &second = order.get(1)?;
+        let (lo_top, hi_second) = if m.signed {
+            // In magnitude: the nearer-to-0 bound of the top, the farther
+            // of the second.
+            let near = |i: usize| {
+                let c = m.ci[i];
+                if c.low <= 0.0 && c.high >= 0.0 {
+                    0.0
+                } else {
+                    c.low.abs().min(c.high.abs())
+                }
+            };
+            let far = |i: usize| m.ci[i].low.abs().max(m.ci[i].high.abs());
+            (near(top), far(second))
+        } else {
+            (m.ci[top].low, m.ci[second].high)
+        };
+        if !(lo_top.is_finite() && hi_second.is_finite()) || lo_top > hi_second {
+            return None;
+        }
+        let gap = v - size(second);
+        let spread = 0.5 * (w + width(second));
+        Some(Weakness {
+            message: format!(
+                "the order of the first two factors is not resolved: the {:.0} % intervals of `{}` ({} {}) and `{}` ({}) overlap",
+                100.0 * CONFIDENCE,
+                m.labels[top],
+                m.name,
+                short(m.values[top]),
+                m.labels[second],
+                short(m.values[second]),
+            ),
+            needed: (gap > 0.0 && spread.is_finite()).then(|| (n * (spread / gap).powi(2)).ceil()),
+            unit: unit.to_string(),
+        })
+    }
+}
+
+/// A ranking that cannot bear weight ([`OutputRanking::weakness`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Weakness {
+    pub message: String,
+    /// About how many units would resolve it (`None`: no estimate, the
+    /// index being 0 or the two equal).
+    pub needed: Option<f64>,
+    pub unit: String,
+}
+
+impl std::fmt::Display for Weakness {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.message)?;
+        match self.needed {
+            Some(n) if n <= 1e12 => write!(
+                f,
+                "; about {} {} would resolve it (intervals shrink as 1/√N)",
+                round_up_2(n),
+                self.unit
+            ),
+            Some(_) => write!(
+                f,
+                "; more than 10^12 {} would be needed: the factors' effects may be equal",
+                self.unit
+            ),
+            None => write!(
+                f,
+                "; no sample count would settle it: the estimates are equal (or the index is 0)"
+            ),
+        }
+    }
+}
+
+/// A count rounded up to two significant digits (12 345 → 13 000).
+fn round_up_2(n: f64) -> u64 {
+    if n < 100.0 {
+        return n.ceil() as u64;
+    }
+    let p = 10f64.powi(n.log10().floor() as i32 - 1);
+    ((n / p).ceil() * p) as u64
+}
+
+/// A number in a message: 3 significant digits.
+fn short(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let digits = (2 - x.abs().log10().floor() as i32).max(0) as usize;
+    if x.abs() >= 1e-3 {
+        format!("{x:.digits$}")
+    } else {
+        format!("{x:.2e}")
     }
 }
 
@@ -556,7 +725,7 @@ pub fn compute_ranking(
         let estimator = match method {
             Method::Sobol => Some("Sobol' indices"),
             Method::Morris => Some("Morris elementary effects"),
-            Method::Prcc | Method::Src => None,
+            Method::Prcc | Method::Src | Method::GivenData => None,
         };
         let refusal = estimator.and_then(|e| {
             crate::study::output_spec_named(o).and_then(|s| s.design_rank_refusal(e))
@@ -730,6 +899,20 @@ pub fn compute_ranking(
                 confidence,
             })
         }
+        Method::GivenData => {
+            let keep: &[&str] = &["A", "B"];
+            let keep = (info.sampler == "saltelli").then_some(("block", keep));
+            let t = samples::read_points_where(scenarios, outputs, space, keep)?;
+            Ok(given_data_ranking(
+                space,
+                outputs,
+                t.data,
+                &t.excluded,
+                t.rows,
+                &info.sampler,
+                boot_seed,
+            ))
+        }
         Method::Prcc | Method::Src => {
             let keep: &[&str] = &["A", "B"];
             let keep = (info.sampler == "saltelli").then_some(("block", keep));
@@ -813,6 +996,145 @@ pub fn compute_ranking(
     }
 }
 
+/// The factors of a sample ranked by their first-order indices from the
+/// given data ([`crate::sensitivity::given_data`]), with PRCC beside them
+/// for the direction of the factors that have one (every factor but a
+/// choice of more than two values). `data` holds, per output, the factor
+/// columns (in `space`'s order, choices as label indices) and the output
+/// over the rows kept; `excluded` the rows dropped, of `units` rows.
+pub fn given_data_ranking(
+    space: &Space,
+    outputs: &[String],
+    data: Vec<(Vec<Vec<f64>>, Vec<f64>)>,
+    excluded: &[Exclusions],
+    units: usize,
+    sampler: &str,
+    seed: u64,
+) -> Ranking {
+    use crate::sensitivity::given_data::{self, FactorKind, GivenDataOptions};
+    let factors: Vec<String> = space.factors.iter().map(|f| f.name.clone()).collect();
+    let kinds: Vec<FactorKind> = space
+        .factors
+        .iter()
+        .map(|f| match f.dist {
+            crate::sampling::dist::Distribution::Choice { .. }
+            | crate::sampling::dist::Distribution::Bernoulli { .. } => FactorKind::Categorical,
+            _ => FactorKind::Real,
+        })
+        .collect();
+    // A direction exists for a real or true/false factor and for a choice
+    // of two values (the second against the first), not for more.
+    let ordered: Vec<usize> = space
+        .factors
+        .iter()
+        .enumerate()
+        .filter(|(_, f)| {
+            !matches!(&f.dist, crate::sampling::dist::Distribution::Choice { values, .. } if values.len() > 2)
+        })
+        .map(|(i, _)| i)
+        .collect();
+    let opts = GivenDataOptions {
+        resamples: RESAMPLES,
+        seed,
+        level: CONFIDENCE,
+    };
+    let nan = Interval {
+        low: f64::NAN,
+        high: f64::NAN,
+    };
+    let out = data
+        .into_par_iter()
+        .enumerate()
+        .map(|(o, (x, y))| {
+            let fit = given_data::first_order(&x, &kinds, &y, &opts);
+            let indices = fit
+                .map(|ix| {
+                    let mut sets = vec![IndexSet {
+                        name: "S1",
+                        labels: factors.clone(),
+                        values: ix.s1,
+                        ci: ix.ci,
+                        signed: false,
+                    }];
+                    let xo: Vec<Vec<f64>> = ordered.iter().map(|&i| x[i].clone()).collect();
+                    if let Ok(p) = regression::prcc(&xo, &y, CONFIDENCE) {
+                        let mut values = vec![f64::NAN; factors.len()];
+                        let mut ci = vec![nan; factors.len()];
+                        for (j, &i) in ordered.iter().enumerate() {
+                            values[i] = p.coef[j];
+                            ci[i] = p.ci[j];
+                        }
+                        sets.push(IndexSet {
+                            name: "PRCC",
+                            labels: factors.clone(),
+                            values,
+                            ci,
+                            signed: true,
+                        });
+                    }
+                    sets
+                })
+                .map_err(|e| e.to_string());
+            // The curves' intervals with a fifth of the resamples: they show
+            // how the estimate settles, the last point's (all rows) are
+            // the ranking's own.
+            let curve_opts = GivenDataOptions {
+                resamples: RESAMPLES / 5,
+                ..opts
+            };
+            let convergence = if indices.is_ok() {
+                prefixes(y.len() as u64, 64)
+                    .into_iter()
+                    .filter_map(|n| {
+                        let n = n as usize;
+                        let xs: Vec<Vec<f64>> = x.iter().map(|c| c[..n].to_vec()).collect();
+                        if n == y.len() {
+                            let main = &indices.as_ref().ok()?[0];
+                            return Some(ConvergencePoint {
+                                n: n as u64,
+                                values: main.values.clone(),
+                                ci: main.ci.clone(),
+                            });
+                        }
+                        let r = given_data::first_order(&xs, &kinds, &y[..n], &curve_opts).ok()?;
+                        Some(ConvergencePoint {
+                            n: n as u64,
+                            values: r.s1,
+                            ci: r.ci,
+                        })
+                    })
+                    .collect()
+            } else {
+                Vec::new()
+            };
+            OutputRanking {
+                output: outputs[o].clone(),
+                indices,
+                excluded: excluded[o],
+                units,
+                r2: None,
+                convergence,
+            }
+        })
+        .collect();
+    Ranking {
+        method: Method::GivenData,
+        factors,
+        outputs: out,
+        unit: "rows",
+        intervals: format!(
+            "S1: percentile bootstrap over rows, recentred on the estimate, {RESAMPLES} resamples{}; PRCC: Fisher z; {:.0} %",
+            if sampler == "sobol" || sampler == "saltelli" {
+                " (treats the quasi-random rows as independent: conservative)"
+            } else {
+                ""
+            },
+            100.0 * CONFIDENCE
+        ),
+        confidence: CONFIDENCE,
+    }
+}
+
 /// Ranks a finished run in `dir` (its summary.json and scenarios.csv): by
 /// `method` (default: the run's own, [`Method::default_for`]), for
 /// `outputs` (default: [`RunInfo::default_rank_outputs`]).
@@ -825,6 +1147,8 @@ pub fn rank_dir(
     let method = method.unwrap_or(Method::default_for(&info.sampler));
     let outputs = match outputs {
         Some(o) => o.to_vec(),
+        // The outputs the report ranks by this method, for the same table.
+        None if method == Method::GivenData && info.design.is_none() => info.headline_outputs(),
         None => info.default_rank_outputs(),
     };
     if outputs.is_empty() {
@@ -843,8 +1167,77 @@ pub fn rank_dir(
     Ok((info, ranking))
 }
 
+/// The outputs a ranking file (`ranking.csv`, `ranking-<method>.csv`)
+/// ranks, in its order.
+fn ranked_outputs(path: &Path) -> Result<Vec<String>> {
+    let file = std::fs::File::open(path).map_err(|e| Error::unreadable(path, e))?;
+    let mut r = csv::Reader::from_reader(std::io::BufReader::new(file));
+    let csv_error = |e: csv::Error| Error::Csv {
+        path: path.to_path_buf(),
+        source: e,
+    };
+    let column = r
+        .headers()
+        .map_err(csv_error)?
+        .iter()
+        .position(|h| h == "output")
+        .ok_or_else(|| {
+            Error::input(
+                path.display().to_string(),
+                "output",
+                "no `output` column; ranking files are written by chairsim rank",
+            )
+        })?;
+    let mut outputs: Vec<String> = Vec::new();
+    for rec in r.records() {
+        let rec = rec.map_err(csv_error)?;
+        let o = rec.get(column).unwrap_or("");
+        if !outputs.iter().any(|x| x == o) {
+            outputs.push(o.to_string());
+        }
+    }
+    Ok(outputs)
+}
+
+/// The rankings of the run in `dir` once `new` is added: `new`, and every
+/// other method whose file is in `dir` recomputed from scenarios.csv for
+/// the outputs that file lists (so `chairsim rank` adds a section to the
+/// report beside the earlier ones instead of replacing them), in
+/// [`Method::ALL`] order.
+pub fn rankings_beside(dir: &Path, info: &RunInfo, new: Ranking) -> Result<Vec<Ranking>> {
+    let mut all = Vec::new();
+    let mut new = Some(new);
+    for m in Method::ALL {
+        if new.as_ref().is_some_and(|n| n.method == m) {
+            all.extend(new.take());
+            continue;
+        }
+        let file = dir.join(m.file_name(&info.sampler));
+        if !file.is_file() {
+            continue;
+        }
+        let outputs = ranked_outputs(&file)?;
+        if outputs.is_empty() {
+            continue;
+        }
+        all.push(compute_ranking(
+            &dir.join("scenarios.csv"),
+            info,
+            m,
+            &outputs,
+        )?);
+    }
+    Ok(all)
+}
+
+/// A number of ranking.csv; a value that does not exist (the PRCC of a
+/// choice of more than two values) is empty.
 fn num(x: f64) -> String {
-    format!("{x}")
+    if x.is_nan() {
+        String::new()
+    } else {
+        format!("{x}")
+    }
 }
 
 /// `factor,output,method,index,ci_low,ci_high,rank`: per output (in order),
@@ -864,7 +1257,11 @@ pub fn ranking_csv(r: &Ranking) -> String {
                     num(set.values[i]),
                     num(set.ci[i].low),
                     num(set.ci[i].high),
-                    ranks[i]
+                    if set.values[i].is_nan() {
+                        String::new()
+                    } else {
+                        ranks[i].to_string()
+                    }
                 ));
             }
         }
@@ -1376,6 +1773,62 @@ mod tests {
         // Signed indices rank by magnitude.
         let s = set(&[0.2, -0.5, 0.1], true);
         assert_eq!(s.ranks(), [2, 1, 3]);
+    }
+
+    /// One output's ranking over 1000 rows by one set with these values
+    /// and intervals.
+    fn ranked(values: &[f64], ci: &[(f64, f64)], signed: bool) -> OutputRanking {
+        OutputRanking {
+            output: "y".into(),
+            indices: Ok(vec![IndexSet {
+                ci: ci
+                    .iter()
+                    .map(|&(low, high)| Interval { low, high })
+                    .collect(),
+                ..set(values, signed)
+            }]),
+            excluded: Exclusions {
+                not_ok: 150,
+                missing: 50,
+            },
+            units: 1200,
+            r2: None,
+            convergence: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_ranking_too_uncertain_to_bear_weight_says_so_with_the_count_needed() {
+        // The top index 0.1 with an interval 0.2 wide over 1000 used rows:
+        // a width of 0.1 needs 1000·(0.2/0.1)² = 4000 rows.
+        let wide = ranked(&[0.1, 0.02], &[(0.0, 0.2), (-0.05, 0.09)], false);
+        let w = wide.weakness("rows").expect("too wide");
+        assert_eq!(w.needed, Some(4000.0));
+        let text = w.to_string();
+        assert!(
+            text.contains("wider than the indices") && text.contains("about 4000 rows"),
+            "{text}"
+        );
+        // Overlapping first two: 0.5 [0.375, 0.625] and 0.375 [0.25, 0.5].
+        // They separate when the two half-widths (0.25 together) fit in
+        // the gap 0.125: at 1000·(0.25/0.125)² = 4000 rows.
+        let close = ranked(&[0.5, 0.375], &[(0.375, 0.625), (0.25, 0.5)], false);
+        let w = close.weakness("rows").expect("overlap");
+        assert!(w.message.contains("not resolved"), "{}", w.message);
+        assert_eq!(w.needed, Some(4000.0));
+        // Signed (PRCC): magnitudes. −0.6 [−0.65, −0.55] against 0.3
+        // [0.25, 0.35] is settled; against −0.58 [−0.62, −0.54] it is not.
+        let apart = ranked(&[-0.6, 0.3], &[(-0.65, -0.55), (0.25, 0.35)], true);
+        assert_eq!(apart.weakness("rows"), None);
+        let near = ranked(&[-0.6, -0.58], &[(-0.65, -0.55), (-0.62, -0.54)], true);
+        assert!(near.weakness("rows").is_some());
+        // A tie has no count that settles it; a settled ranking no warning.
+        let tie = ranked(&[0.3, 0.3], &[(0.25, 0.35), (0.25, 0.35)], false);
+        assert_eq!(tie.weakness("rows").unwrap().needed, None);
+        let settled = ranked(&[0.6, 0.2], &[(0.55, 0.65), (0.15, 0.25)], false);
+        assert_eq!(settled.weakness("base rows"), None);
+        assert_eq!(round_up_2(12_345.0), 13_000);
+        assert_eq!(round_up_2(87.2), 88);
     }
 
     #[test]

@@ -11,6 +11,8 @@
 //!   second-order (Saltelli 2002) indices; intervals by bootstrap or by
 //!   independent randomised replicates; the `--target-ci` stopping rule.
 //! * [`morris`]: elementary effects μ, μ*, σ with bootstrap intervals.
+//! * [`given_data`]: first-order indices from any run's own scenarios (the
+//!   default ranking of a Monte Carlo report).
 //! * [`regression`]: SRC and PRCC with intervals.
 //! * [`samples`]: the sample-file layouts (SALib's row order), written and
 //!   read back with any model's outputs appended.
@@ -23,6 +25,7 @@
 //! trajectory, a regression row), counts it, and reports the count.
 
 pub mod design;
+pub mod given_data;
 pub mod morris;
 pub mod regression;
 pub mod samples;

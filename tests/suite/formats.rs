@@ -245,9 +245,11 @@ fn a_summary_only_run_gives_the_csv_runs_summary_and_a_report() {
     assert!(!none.contains("&quot;dist&quot;"), "a distribution as JSON");
     let distributions = &none[none.find("<h2>Output distributions</h2>").unwrap()..];
     assert!(!distributions.contains("<svg"), "no rows, no histograms");
+    // From the ranking on: the Parquet run's rows rank the factors exactly
+    // as the CSV run's do.
     let strip = |d: &str| {
         let html = sb.read(&format!("{d}/report.html"));
-        let cut = html.find("<h2>Output distributions</h2>").unwrap();
+        let cut = html.find("<h2>Which factors matter").unwrap();
         html[cut..].to_string()
     };
     assert_eq!(strip("parquet"), strip("csv"));

@@ -33,6 +33,7 @@ mod pavement;
 mod physics;
 mod progress;
 mod ranking;
+mod reports;
 mod ride;
 mod ride_gpu;
 mod scenarios;

@@ -304,7 +304,7 @@ fn ordinary_runs_rank_by_prcc_and_src_and_get_a_report_without_ranking() {
         ..Default::default()
     };
     run::run_study(&s, &o, &|_| {}).unwrap();
-    chairsim::report::write_report(dir.path(), None).unwrap();
+    chairsim::report::write_report(dir.path(), &[]).unwrap();
     check_report(dir.path(), false);
     for method in [Method::Prcc, Method::Src] {
         let (info, r) = ranking::rank_dir(dir.path(), Some(method), None).unwrap();

@@ -1,0 +1,195 @@
+//! What a report answers (issue 15): every Monte Carlo report ranks its
+//! factors for the headline outputs and events with no extra command,
+//! `chairsim rank` adds its method beside the earlier sections, and a
+//! ranking that cannot bear weight says so with the sample count needed.
+
+use crate::harness::cli::{Sandbox, root};
+
+/// Short scenarios in open space whose head excursion is governed by the
+/// pulse (3 to 15 g); the back friction varies within ±0.01 only, the seat
+/// friction from 0.2 to 0.8 (so that no factor's ranks are the output's:
+/// PRCC needs the partial correlations to exist).
+fn pulse_study(samples: u64) -> String {
+    format!(
+        r#"
+[study]
+name = "pulse"
+sampler = "sobol"
+samples = {samples}
+seed = 11
+
+[fixed]
+obstacle = "none"
+pulse_duration_ms = 60
+sim_duration_ms = 80
+settle_ms = 20
+tiedowns = "none"
+
+[vary]
+pulse_peak_g = {{ dist = "uniform", min = 3, max = 15 }}
+mu_backrest = {{ dist = "uniform", min = 0.39, max = 0.41 }}
+mu_seat = {{ dist = "uniform", min = 0.2, max = 0.8 }}
+"#
+    )
+}
+
+/// The `<h2>` titles of a report, in order.
+fn sections(html: &str) -> Vec<String> {
+    html.split("<h2>")
+        .skip(1)
+        .map(|s| s.split("</h2>").next().unwrap().to_string())
+        .collect()
+}
+
+/// The part of a report under the `<h3>` of `output` (to the next `<h3>`
+/// or `<h2>`).
+fn output_part<'a>(html: &'a str, section: &str, output: &str) -> &'a str {
+    let s = &html[html.find(&format!("<h2>{section}</h2>")).unwrap()..];
+    let start = s.find(&format!("<h3>{output}")).unwrap();
+    let rest = &s[start + 4..];
+    let end = [rest.find("<h3>"), rest.find("<h2>")]
+        .into_iter()
+        .flatten()
+        .min()
+        .unwrap_or(rest.len());
+    &rest[..end]
+}
+
+#[test]
+fn a_monte_carlo_report_says_which_factors_matter_with_no_extra_command() {
+    let sb = Sandbox::new();
+    sb.write("s.toml", &pulse_study(512));
+    sb.cmd()
+        .args(["run", "s.toml", "--out", "out"])
+        .assert()
+        .success();
+    let html = sb.read("out/report.html");
+    let titles = sections(&html);
+    let at = |t: &str| titles.iter().position(|x| x == t);
+    let ranked = at("Which factors matter (given-data)").expect("a ranking section");
+    assert!(ranked < at("Output distributions").unwrap(), "{titles:?}");
+    // The pulse decides the head excursion, and the page says so first.
+    assert!(
+        html.contains(
+            "<tr><td><code>head_excursion_m</code></td><td><code>pulse_peak_g</code> S1 "
+        ),
+        "the pulse is not ranked first for head_excursion_m"
+    );
+    let head = output_part(
+        &html,
+        "Which factors matter (given-data)",
+        "head_excursion_m",
+    );
+    assert!(
+        !head.contains("Not settled"),
+        "a clear ranking flagged: {head}"
+    );
+    assert!(head.contains("<th>PRCC</th>"), "no direction column");
+
+    // The same estimator through `chairsim rank`, as a file: S1 of the
+    // pulse most of the variance, the frictions' near 0, the pulse's PRCC
+    // positive (a harder pulse, a longer excursion).
+    sb.cmd()
+        .args(["rank", "out", "--method", "given-data"])
+        .assert()
+        .success();
+    let csv = sb.read("out/ranking-given-data.csv");
+    let cell = |factor: &str, method: &str| -> (f64, f64, f64) {
+        let line = csv
+            .lines()
+            .find(|l| l.starts_with(&format!("{factor},head_excursion_m,{method},")))
+            .unwrap_or_else(|| panic!("no {factor} {method} row"));
+        let f: Vec<f64> = line
+            .split(',')
+            .skip(3)
+            .take(3)
+            .map(|x| x.parse().unwrap())
+            .collect();
+        (f[0], f[1], f[2])
+    };
+    let (s1, low, _) = cell("pulse_peak_g", "S1");
+    assert!(s1 > 0.8 && low > 0.7, "S1 of the pulse {s1}, from {low}");
+    for inert in ["mu_backrest", "mu_seat"] {
+        assert!(
+            cell(inert, "S1").0.abs() < 0.05,
+            "{inert}: {:?}",
+            cell(inert, "S1")
+        );
+    }
+    assert!(cell("pulse_peak_g", "PRCC").0 > 0.9);
+    // One given-data section, not two, once rank has written its own.
+    let html = sb.read("out/report.html");
+    assert_eq!(html.matches("<h2>Which factors matter").count(), 1);
+}
+
+#[test]
+fn rank_adds_its_method_beside_the_reports_earlier_sections() {
+    let sb = Sandbox::new();
+    sb.write("s.toml", &pulse_study(256));
+    sb.cmd()
+        .args(["run", "s.toml", "--out", "out"])
+        .assert()
+        .success();
+    for method in ["prcc", "src"] {
+        sb.cmd()
+            .args(["rank", "out", "--method", method])
+            .assert()
+            .success();
+    }
+    let titles = sections(&sb.read("out/report.html"));
+    for t in [
+        "Which factors matter (given-data)",
+        "Ranking (prcc)",
+        "Ranking (src)",
+    ] {
+        assert!(titles.iter().any(|x| x == t), "no `{t}` in {titles:?}");
+    }
+    assert!(sb.path("out/ranking.csv").is_file() && sb.path("out/ranking-src.csv").is_file());
+}
+
+#[test]
+fn a_ranking_that_cannot_bear_weight_says_so_and_how_many_rows_would_settle_it() {
+    // The README's main study cut to 40 scenarios: nine factors, twelve
+    // outputs, and far too few rows to settle most rankings.
+    let sb = Sandbox::new();
+    let reference = std::fs::read_to_string(root().join("studies/rail-reference.toml")).unwrap();
+    assert!(reference.contains("\nsamples = 10000\n"));
+    sb.write(
+        "s.toml",
+        &reference.replace("\nsamples = 10000\n", "\nsamples = 40\n"),
+    );
+    sb.cmd()
+        .args(["run", "s.toml", "--out", "out"])
+        .assert()
+        .success();
+    let html = sb.read("out/report.html");
+    assert!(
+        html.contains("rankings are not settled yet"),
+        "no summary warning"
+    );
+    let warned = html.matches("<p class=\"warn\">Not settled yet: ").count();
+    assert!(warned >= 3, "{warned} outputs warned");
+    assert!(html.contains("the intervals are wider than the indices they rank"));
+    assert!(html.contains("rows would resolve it (intervals shrink as 1/√N)"));
+    let out = sb
+        .cmd()
+        .args(["rank", "out", "--method", "given-data"])
+        .assert()
+        .success();
+    let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+    assert!(
+        stderr.contains("    warning: the intervals are wider"),
+        "{stderr}"
+    );
+
+    // Without per-scenario rows there is nothing to rank, and the report
+    // says so rather than leaving the question out.
+    sb.cmd()
+        .args(["run", "s.toml", "--out", "none", "--format", "none"])
+        .assert()
+        .success();
+    let none = sb.read("none/report.html");
+    assert!(
+        none.contains("<h2>Which factors matter</h2>") && none.contains("--format csv or parquet")
+    );
+}
