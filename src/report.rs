@@ -36,6 +36,8 @@ use crate::sampling::dist::Distribution;
 use crate::sampling::space::Space;
 use crate::study::{ModelKind, Study};
 
+mod conditional;
+
 /// What a report is made of.
 pub struct ReportInput<'a> {
     /// The run's summary.json.
@@ -825,6 +827,16 @@ pub fn render(input: &ReportInput) -> Result<String> {
     for r in input.rankings {
         ranking_section(&mut h, s, r, &cols, input.space, None)?;
     }
+    if ranks_its_own_rows(s, input.space) {
+        let (quantities, events) = headline_split(&cols);
+        let ranked = own.as_ref().or_else(|| {
+            input
+                .rankings
+                .iter()
+                .find(|r| r.method == Method::GivenData)
+        });
+        conditional::section(&mut h, &cols, input.space, &quantities, &events, ranked)?;
+    }
     distribution_section(&mut h, s, &cols, &outputs)?;
     h.push_str(
         "<p class=\"note\">Written by chairsim (<code>chairsim run</code> / <code>chairsim rank</code>); every chart is inline SVG, the page loads nothing.</p>\n</body>\n</html>\n",
@@ -844,6 +856,25 @@ fn ranks_its_own_rows(s: &Value, space: &Space) -> bool {
 /// and events, among the run's columns.
 fn headline_outputs(cols: &Columns) -> Vec<String> {
     ranking::headline_outputs(&cols.names)
+}
+
+/// The headline outputs among the columns: those shown as quantiles, and
+/// the events.
+fn headline_split(cols: &Columns) -> (Vec<String>, Vec<String>) {
+    let present = |v: Vec<&'static str>| -> Vec<String> {
+        v.into_iter()
+            .filter(|o| cols.index(o).is_some())
+            .map(str::to_string)
+            .collect()
+    };
+    let mut quantities = Vec::new();
+    let mut events = Vec::new();
+    for m in ModelKind::ALL {
+        let h = m.headlines();
+        quantities.extend(present(h.quantiles));
+        events.extend(present(h.events));
+    }
+    (quantities, events)
 }
 
 /// Why a Monte Carlo run's report has no ranking of its own, if it has
@@ -1385,8 +1416,11 @@ fn ranking_section(
             }
             h.push_str("</table></details>\n");
         }
-        // Scatter plots of the top three factors.
-        if let Some(y) = cols.sample(&o.output) {
+        // Scatter plots of the top three factors (a Monte Carlo run's own
+        // ranking has the conditional views instead, which show the same
+        // dependence as medians, percentiles and probabilities per class).
+        let scatter = r.method != Method::GivenData;
+        if let Some(y) = cols.sample(&o.output).filter(|_| scatter) {
             h.push_str("<div class=\"grid3\">\n");
             for &i in main.order().iter().take(3) {
                 let f = &main.labels[i];

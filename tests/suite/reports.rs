@@ -193,3 +193,89 @@ fn a_ranking_that_cannot_bear_weight_says_so_and_how_many_rows_would_settle_it()
         none.contains("<h2>Which factors matter</h2>") && none.contains("--format csv or parquet")
     );
 }
+
+/// The cells of the `<tr>` whose first cell reads `first`, in the table
+/// that follows `after` in `html`.
+fn row_after(html: &str, after: &str, first: &str) -> Vec<String> {
+    let part = &html[html.find(after).unwrap_or_else(|| panic!("no `{after}`"))..];
+    let table = &part[..part.find("</table>").unwrap()];
+    let row = table
+        .split("<tr>")
+        .find(|r| {
+            r.starts_with(&format!("<td><code>{first}</code></td>"))
+                || r.starts_with(&format!("<th><code>{first}</code></th>"))
+        })
+        .unwrap_or_else(|| panic!("no row `{first}` after `{after}`"));
+    // The label cell (a <td> in the tables by category, a <th> in the
+    // grids) is left out.
+    let label = format!("<code>{first}</code>");
+    row.split("<td")
+        .skip(1)
+        .map(|c| {
+            let c = &c[c.find('>').unwrap() + 1..];
+            c[..c.find("</td>").unwrap()].to_string()
+        })
+        .filter(|c| *c != label)
+        .collect()
+}
+
+#[test]
+fn conditional_views_show_each_design_choice_apart_not_pooled() {
+    // The shipped restraint matrix, cut to 300 scenarios: tie-downs ×
+    // lap belt × shoulder belt × seat friction, a 15 g pulse.
+    let sb = Sandbox::new();
+    let matrix = std::fs::read_to_string(root().join("studies/restraint-matrix.toml")).unwrap();
+    assert!(matrix.contains("\nsamples = 1200\n"));
+    sb.write(
+        "m.toml",
+        &matrix.replace("\nsamples = 1200\n", "\nsamples = 300\n"),
+    );
+    sb.cmd()
+        .args(["run", "m.toml", "--out", "out"])
+        .assert()
+        .success();
+    let html = sb.read("out/report.html");
+    let titles = sections(&html);
+    assert!(
+        titles
+            .iter()
+            .any(|t| t == "How the outputs depend on each factor"),
+        "{titles:?}"
+    );
+    let part = &html[html
+        .find("<h2>How the outputs depend on each factor</h2>")
+        .unwrap()..];
+    // Every headline output and event against every factor: four factors,
+    // so one chart each in the grid or behind "the other factors".
+    let end = part[4..].find("<h2>").map_or(part.len(), |e| e + 4);
+    let charts = part[..end].matches(" against ").count();
+    assert!(charts >= 4 * 6, "{charts} conditional charts");
+    assert!(part.contains("P(tipped_over)") || part.contains("P(contact)"));
+
+    // By category: the lap belt holds the pelvis and so bounds the head's
+    // excursion; its 95th percentile with the belt is below the one
+    // without (at 1200 scenarios 0.72 m against 3.3 m).
+    let p95 = |cells: &[String]| -> f64 { cells[1].split(" / ").nth(1).unwrap().parse().unwrap() };
+    let belted = row_after(part, "<th><code>lap_belt</code></th><th>rows</th>", "true");
+    let free = row_after(part, "<th><code>lap_belt</code></th><th>rows</th>", "false");
+    let rows: usize = belted[0].parse::<usize>().unwrap() + free[0].parse::<usize>().unwrap();
+    assert_eq!(rows, 300);
+    assert!(
+        p95(&belted) < p95(&free),
+        "belted {belted:?}, free {free:?}"
+    );
+    // A grid of tie-downs × lap belt: three rows of two cells, each with
+    // its row count, head excursion p50 / p95 and an event's probability.
+    assert!(part.contains("<h3>tiedowns × lap_belt</h3>"));
+    let mut cells = 0;
+    for tiedown in ["none", "straps", "docking"] {
+        let row = row_after(part, "<h3>tiedowns × lap_belt</h3>", tiedown);
+        assert_eq!(row.len(), 2, "{tiedown}: {row:?}");
+        for c in &row {
+            let parts: Vec<&str> = c.split("; ").collect();
+            assert_eq!(parts.len(), 3, "{c}");
+            cells += parts[0].parse::<usize>().unwrap();
+        }
+    }
+    assert_eq!(cells, 300);
+}
