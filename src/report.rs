@@ -37,6 +37,7 @@ use crate::sampling::space::Space;
 use crate::study::{ModelKind, Study};
 
 mod conditional;
+mod maps;
 
 /// What a report is made of.
 pub struct ReportInput<'a> {
@@ -515,7 +516,12 @@ fn csv_error(path: &Path, e: csv::Error) -> Error {
 /// Reads the factor and output columns of the per-scenario file `path`
 /// (scenarios.csv or, by its extension, scenarios.parquet) over its ok
 /// rows; no columns without one (a `--format none` run).
-fn read_columns(path: Option<&Path>, space: &Space, outputs: &[String]) -> Result<Columns> {
+fn read_columns(
+    path: Option<&Path>,
+    space: &Space,
+    outputs: &[String],
+    also_ranked: &[String],
+) -> Result<Columns> {
     let Some(path) = path else {
         return Ok(Columns {
             names: Vec::new(),
@@ -572,7 +578,9 @@ fn read_columns(path: Option<&Path>, space: &Space, outputs: &[String]) -> Resul
     let rank_column: Vec<bool> = wanted
         .iter()
         .map(|(_, name, _)| {
-            space.factors.iter().any(|f| &f.name == name) || headlines.contains(name)
+            space.factors.iter().any(|f| &f.name == name)
+                || headlines.contains(name)
+                || also_ranked.contains(name)
         })
         .collect();
     let mut ranked = vec![Vec::new(); wanted.len()];
@@ -756,7 +764,10 @@ pub fn render(input: &ReportInput) -> Result<String> {
                 .collect()
         })
         .unwrap_or_default();
-    let cols = read_columns(input.scenarios, input.space, &outputs)?;
+    // The default ranking's rows also hold the outputs `[report] limits`
+    // names, for the maps.
+    let limited: Vec<String> = maps::requested(s).1.into_iter().map(|l| l.0).collect();
+    let cols = read_columns(input.scenarios, input.space, &outputs, &limited)?;
     let mut h = String::with_capacity(1 << 20);
     let _ = write!(
         h,
@@ -836,6 +847,7 @@ pub fn render(input: &ReportInput) -> Result<String> {
                 .find(|r| r.method == Method::GivenData)
         });
         conditional::section(&mut h, &cols, input.space, &quantities, &events, ranked)?;
+        maps::section(&mut h, s, &cols, input.space, &events)?;
     }
     distribution_section(&mut h, s, &cols, &outputs)?;
     h.push_str(

@@ -167,6 +167,35 @@ impl Varied {
     }
 }
 
+/// `[report]` of a study file: what the report draws beyond its defaults.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ReportSpec {
+    /// Design-space maps: pairs of varied real parameters (x, y).
+    pub maps: Vec<(String, String)>,
+    /// The limit each named output's map marks with a contour: an event's
+    /// probability, or a real output's 95th percentile, in its unit.
+    pub limits: Vec<(String, f64)>,
+}
+
+impl ReportSpec {
+    /// summary.json's `report` object; `None` when the study has no
+    /// `[report]` (so earlier runs' summaries are unchanged).
+    pub fn to_json(&self) -> Option<serde_json::Value> {
+        if self.maps.is_empty() && self.limits.is_empty() {
+            return None;
+        }
+        let limits: serde_json::Map<String, serde_json::Value> = self
+            .limits
+            .iter()
+            .map(|(k, v)| (k.clone(), serde_json::json!(v)))
+            .collect();
+        Some(serde_json::json!({
+            "maps": self.maps.iter().map(|(x, y)| [x, y]).collect::<Vec<_>>(),
+            "limits": limits,
+        }))
+    }
+}
+
 /// A validated study.
 #[derive(Clone, Debug)]
 pub struct Study {
@@ -205,6 +234,9 @@ pub struct Study {
     pub profile_file: Option<PathBuf>,
     /// Where the study came from (for messages and the manifest).
     pub source: String,
+    /// `[report]`: the design-space maps the report draws, and the limits
+    /// their contours mark.
+    pub report: ReportSpec,
     /// Things worth telling the user that do not stop the study (clamped
     /// distributions, settings that are not used), each a line starting
     /// with the source; `run` and `simulate` print them as `warning: ...`.
@@ -244,6 +276,7 @@ impl Study {
             base: ModelKind::Crash.default_fields(),
             varied: Vec::new(),
             groups: Vec::new(),
+            report: ReportSpec::default(),
             tables: ModelKind::Crash.default_tables(),
             pulse_file: None,
             obstacle_law_file: None,
@@ -905,6 +938,8 @@ struct RawFile {
     fixed: Option<Ordered>,
     #[serde(default)]
     vary: Option<Ordered>,
+    #[serde(default)]
+    report: Option<Ordered>,
     #[serde(flatten)]
     other: Ordered,
 }
@@ -928,7 +963,13 @@ struct RawStudy {
     other: Ordered,
 }
 
-const SECTIONS: &[&str] = &["study", "fixed", "vary", "groups"];
+const SECTIONS: &[&str] = &["study", "fixed", "vary", "groups", "report"];
+const REPORT_KEYS: &[&str] = &["maps", "limits"];
+/// The most maps a `[report]` may ask for (each is a chart per output).
+pub const MAX_REPORT_MAPS: usize = 16;
+/// The limit an event's map marks when `[report] limits` names none:
+/// P(event) = 5 %.
+pub const DEFAULT_EVENT_LIMIT: f64 = 0.05;
 const STUDY_KEYS: &[&str] = &[
     "name",
     "model",
@@ -1107,7 +1148,7 @@ impl Cx<'_> {
             return Err(self.err(
                 key.clone(),
                 format!(
-                    "unknown section; allowed [study], [fixed], [vary], [groups]{}",
+                    "unknown section; allowed [study], [fixed], [vary], [groups], [report]{}",
                     did_you_mean(key, SECTIONS.iter().copied())
                 ),
             ));
@@ -1143,8 +1184,129 @@ impl Cx<'_> {
             let varied = self.varied(model, &field, spec, &value)?;
             study.varied.push(varied);
         }
+        if let Some(report) = raw.report {
+            study.report = self.report_section(report, &study)?;
+        }
         study.finish(self.source, true)?;
         Ok(study)
+    }
+
+    /// `[report]`: `maps = [["x", "y"], …]`, pairs of varied real
+    /// parameters, and `limits = { output = value, … }`.
+    fn report_section(&self, raw: Ordered, study: &Study) -> Result<ReportSpec> {
+        let mut spec = ReportSpec::default();
+        for (key, value) in raw.0 {
+            match key.as_str() {
+                "maps" => {
+                    let real: Vec<&str> = study
+                        .varied
+                        .iter()
+                        .filter(|v| {
+                            !matches!(
+                                v.dist,
+                                Distribution::Choice { .. } | Distribution::Bernoulli { .. }
+                            )
+                        })
+                        .map(|v| v.name)
+                        .collect();
+                    let allowed = if real.is_empty() {
+                        "the study varies no real parameter".to_string()
+                    } else {
+                        format!("varied real parameters: {}", real.join(", "))
+                    };
+                    let maps = value.as_array().ok_or_else(|| {
+                        self.err("report.maps", "expected an array of pairs, e.g. [[\"obstacle_distance_m\", \"tilt_deg\"]]")
+                    })?;
+                    if maps.len() > MAX_REPORT_MAPS {
+                        return Err(self.err(
+                            "report.maps",
+                            format!("{} maps; at most {MAX_REPORT_MAPS}", maps.len()),
+                        ));
+                    }
+                    for (i, pair) in maps.iter().enumerate() {
+                        let field = format!("report.maps[{i}]");
+                        let names: Vec<&str> = pair
+                            .as_array()
+                            .map(|a| a.iter().filter_map(toml::Value::as_str).collect())
+                            .unwrap_or_default();
+                        let [x, y] = names[..] else {
+                            return Err(self.err(
+                                field,
+                                format!("expected two parameter names, e.g. [\"obstacle_distance_m\", \"tilt_deg\"]; {allowed}"),
+                            ));
+                        };
+                        for n in [x, y] {
+                            if !real.contains(&n) {
+                                return Err(self.err(
+                                    field,
+                                    format!(
+                                        "`{n}` is not a varied real parameter of this study; {allowed}{}",
+                                        did_you_mean(n, real.iter().copied())
+                                    ),
+                                ));
+                            }
+                        }
+                        if x == y {
+                            return Err(
+                                self.err(field, format!("`{x}` twice; a map needs two parameters"))
+                            );
+                        }
+                        spec.maps.push((x.to_string(), y.to_string()));
+                    }
+                }
+                "limits" => {
+                    let table = value.as_table().ok_or_else(|| {
+                        self.err(
+                            "report.limits",
+                            "expected a table, e.g. { contact = 0.05, head_excursion_m = 0.6 }",
+                        )
+                    })?;
+                    for (name, v) in table {
+                        let field = format!("report.limits.{name}");
+                        let out = study
+                            .model
+                            .outputs()
+                            .iter()
+                            .find(|o| o.name == name)
+                            .ok_or_else(|| {
+                                self.err(
+                                &field,
+                                format!(
+                                    "not an output of the {} model (chairsim outputs lists them){}",
+                                    study.model.name(),
+                                    did_you_mean(name, study.model.outputs().iter().map(|o| o.name))
+                                ),
+                            )
+                            })?;
+                        let x = v
+                            .as_float()
+                            .or_else(|| v.as_integer().map(|i| i as f64))
+                            .filter(|x| x.is_finite())
+                            .ok_or_else(|| self.err(&field, "expected a finite number"))?;
+                        match out.kind {
+                            OutputKind::Bool if !(0.0..=1.0).contains(&x) => {
+                                return Err(self.err(
+                                    &field,
+                                    format!(
+                                        "{x} is not a probability; an event's limit is in [0, 1]"
+                                    ),
+                                ));
+                            }
+                            OutputKind::Label(_) => {
+                                return Err(self.err(
+                                    &field,
+                                    "a label output has no limit; give a real or true/false output",
+                                ));
+                            }
+                            _ => {}
+                        }
+                        spec.limits.push((out.name.to_string(), x));
+                    }
+                }
+                _ => return Err(self.unknown_key("report.", &key, REPORT_KEYS)),
+            }
+        }
+        Ok(spec)
     }
 
     fn study_section(&self, s: RawStudy, study: &mut Study) -> Result<()> {

@@ -1391,6 +1391,10 @@ fn study_keys(study: &Study, samples: u64, seed: u64) -> serde_json::Map<String,
     }) else {
         unreachable!("a JSON object literal")
     };
+    let mut m = m;
+    if let Some(report) = study.report.to_json() {
+        m.insert("report".into(), report);
+    }
     m
 }
 

@@ -80,7 +80,7 @@ pub struct Space {
     pub source: String,
 }
 
-const SECTIONS: &[&str] = &["vary", "groups", "study", "fixed"];
+const SECTIONS: &[&str] = &["vary", "groups", "study", "fixed", "report"];
 
 /// A TOML table with its keys in document order (the toml crate's tables
 /// are sorted), so factors keep the order they are written in.
@@ -119,6 +119,8 @@ struct RawSpace {
     study: Option<toml::Value>,
     #[allow(dead_code)]
     fixed: Option<toml::Value>,
+    #[allow(dead_code)]
+    report: Option<toml::Value>,
     #[serde(flatten)]
     other: Ordered,
 }
@@ -240,7 +242,7 @@ impl Space {
             return Err(err(
                 key,
                 format!(
-                    "unknown section; allowed [vary], [groups] (and a study file's [study], [fixed], which are ignored){}",
+                    "unknown section; allowed [vary], [groups] (and a study file's [study], [fixed], [report], which are ignored){}",
                     did_you_mean(key, SECTIONS.iter().copied())
                 ),
             ));

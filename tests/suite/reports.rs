@@ -279,3 +279,115 @@ fn conditional_views_show_each_design_choice_apart_not_pooled() {
     }
     assert_eq!(cells, 300);
 }
+
+#[test]
+fn a_design_space_map_marks_where_each_event_crosses_its_limit() {
+    // The README's main study (which asks for the table distance × tilt
+    // map) cut to 1000 scenarios.
+    let sb = Sandbox::new();
+    let reference = std::fs::read_to_string(root().join("studies/rail-reference.toml")).unwrap();
+    assert!(reference.contains("maps = [[\"obstacle_distance_m\", \"tilt_deg\"]]"));
+    sb.write(
+        "s.toml",
+        &reference.replace("\nsamples = 10000\n", "\nsamples = 1000\n"),
+    );
+    sb.cmd()
+        .args(["run", "s.toml", "--out", "out"])
+        .assert()
+        .success();
+    let summary: serde_json::Value = serde_json::from_str(&sb.read("out/summary.json")).unwrap();
+    assert_eq!(
+        summary["report"]["maps"],
+        serde_json::json!([["obstacle_distance_m", "tilt_deg"]])
+    );
+    assert_eq!(summary["report"]["limits"]["head_excursion_m"], 0.65);
+    let html = sb.read("out/report.html");
+    let part = &html[html
+        .find("<h2>Design-space maps</h2>")
+        .expect("no map section")..];
+    let part = &part[..part[4..].find("<h2>").map_or(part.len(), |e| e + 4)];
+    assert!(part.contains("<h3>obstacle_distance_m × tilt_deg</h3>"));
+    // Tipping depends on the tilt (its S1 is the largest for tipped_over),
+    // so its map crosses P = 5 % and draws the line; the head excursion's
+    // p95 is mapped against its 0.65 m limit.
+    assert!(part.contains("P(tipped_over); line: P(tipped_over) = 0.05"));
+    assert!(part.contains("head_excursion_m p95; line: head_excursion_m p95 = 0.65"));
+    let tipping = part
+        .split("<svg")
+        .find(|svg| svg.contains("P(tipped_over); line"))
+        .unwrap();
+    assert!(
+        tipping.matches("stroke-width=\"3\"").count() >= 5,
+        "no contour drawn"
+    );
+    let note = part
+        .split("<li>")
+        .find(|l| l.starts_with("P(tipped_over)"))
+        .unwrap();
+    let below: usize = note
+        .split(": ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(below > 0 && below < 100, "{note}");
+}
+
+#[test]
+fn a_bad_report_table_exits_2_naming_the_field_and_writes_nothing() {
+    let sb = Sandbox::new();
+    let reference = std::fs::read_to_string(root().join("studies/rail-reference.toml")).unwrap();
+    let base = &reference[..reference.find("[report]").unwrap()];
+    for (report, field, says) in [
+        (
+            "maps = [[\"tilt_deg\"]]",
+            "report.maps[0]",
+            "two parameter names",
+        ),
+        (
+            "maps = [[\"rear_brakes\", \"tilt_deg\"]]",
+            "report.maps[0]",
+            "not a varied real parameter",
+        ),
+        (
+            "maps = [[\"tilt\", \"tilt_deg\"]]",
+            "report.maps[0]",
+            "did you mean `tilt_deg`",
+        ),
+        (
+            "maps = [[\"tilt_deg\", \"tilt_deg\"]]",
+            "report.maps[0]",
+            "twice",
+        ),
+        (
+            "limits = { contact = 5 }",
+            "report.limits.contact",
+            "in [0, 1]",
+        ),
+        (
+            "limits = { head_excursion = 0.6 }",
+            "report.limits.head_excursion",
+            "did you mean `head_excursion_m`",
+        ),
+        ("colour = 1", "report.colour", "allowed `maps`, `limits`"),
+    ] {
+        sb.write("bad.toml", &format!("{base}[report]\n{report}\n"));
+        let out = sb
+            .cmd()
+            .args(["run", "bad.toml", "--out", "bad"])
+            .assert()
+            .code(2);
+        let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+        assert!(
+            stderr.contains(&format!("field `{field}`")) && stderr.contains(says),
+            "{report}: {stderr}"
+        );
+        assert!(
+            !sb.path("bad/summary.json").exists(),
+            "{report}: partial output"
+        );
+    }
+}
