@@ -1806,6 +1806,61 @@ fn jitter(i: usize) -> f64 {
     (z >> 11) as f64 / (1u64 << 53) as f64 - 0.5
 }
 
+/// A small chart's x range: the categories' slots, or the padded values.
+fn x_range(categories: Option<&[String]>, xs: impl Iterator<Item = f64>) -> (f64, f64) {
+    match categories {
+        Some(c) => (-0.5, c.len() as f64 - 0.5),
+        None => padded(xs),
+    }
+}
+
+/// A small chart (scatter plot, conditional view) on f64 axes.
+type XyChart<'a, 'b> = ChartContext<
+    'a,
+    SVGBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// Draws a small chart's axes: ticks in [`tick`]'s form, a categorical x
+/// axis labelled by its categories at the whole numbers.
+fn small_mesh(
+    chart: &mut XyChart<'_, '_>,
+    x_label: &str,
+    y_label: &str,
+    categories: Option<&[String]>,
+) -> Result<()> {
+    let cat_label = |v: &f64| -> String {
+        match categories {
+            Some(c) => {
+                let r = v.round();
+                if (v - r).abs() < 1e-9 && r >= 0.0 && (r as usize) < c.len() {
+                    c[r as usize].clone()
+                } else {
+                    String::new()
+                }
+            }
+            None => tick(*v),
+        }
+    };
+    chart
+        .configure_mesh()
+        .light_line_style(WHITE)
+        .bold_line_style(grid())
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .x_labels(match categories {
+            Some(c) => 2 * c.len() + 1,
+            None => 5,
+        })
+        .y_labels(5)
+        .x_label_formatter(&cat_label)
+        .y_label_formatter(&|y| tick(*y))
+        .label_style(("sans-serif", 11))
+        .axis_desc_style(("sans-serif", 12))
+        .draw()
+        .map_err(draw_err)
+}
+
 /// At most this many points per scatter plot (an even subsample).
 const SCATTER_POINTS: usize = 2500;
 
@@ -1829,10 +1884,7 @@ fn scatter_svg(
             None => (x, y),
         })
         .collect();
-    let (x0, x1) = match categories {
-        Some(c) => (-0.5, c.len() as f64 - 0.5),
-        None => padded(pts.iter().map(|p| p.0)),
-    };
+    let (x0, x1) = x_range(categories, pts.iter().map(|p| p.0));
     let (y0, y1) = padded(pts.iter().map(|p| p.1));
     let mut svg = String::new();
     {
@@ -1845,34 +1897,7 @@ fn scatter_svg(
             .y_label_area_size(54)
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(draw_err)?;
-        let cat_label = |v: &f64| -> String {
-            match categories {
-                Some(c) => {
-                    let r = v.round();
-                    if (v - r).abs() < 1e-9 && r >= 0.0 && (r as usize) < c.len() {
-                        c[r as usize].clone()
-                    } else {
-                        String::new()
-                    }
-                }
-                None => tick(*v),
-            }
-        };
-        let mut mesh = chart.configure_mesh();
-        mesh.light_line_style(WHITE)
-            .bold_line_style(grid())
-            .x_desc(x_label)
-            .y_desc(y_label)
-            .x_labels(match categories {
-                Some(c) => 2 * c.len() + 1,
-                None => 5,
-            })
-            .y_labels(5)
-            .x_label_formatter(&cat_label)
-            .y_label_formatter(&|y| tick(*y))
-            .label_style(("sans-serif", 11))
-            .axis_desc_style(("sans-serif", 12));
-        mesh.draw().map_err(draw_err)?;
+        small_mesh(&mut chart, x_label, y_label, categories)?;
         let style = COLOURS[0].mix(0.35).filled();
         chart
             .draw_series(pts.iter().map(|&p| Circle::new(p, 2, style)))

@@ -17,7 +17,10 @@ use std::fmt::Write as _;
 
 use plotters::prelude::*;
 
-use super::{COLOURS, Columns, Result, axis_label, draw_err, esc, figure, fmt, grid, padded, tick};
+use super::{
+    COLOURS, Columns, Result, axis_label, draw_err, esc, figure, fmt, grid, padded, small_mesh,
+    x_range,
+};
 use crate::ranking::Ranking;
 use crate::sampling::dist::Distribution;
 use crate::sampling::space::Space;
@@ -130,10 +133,7 @@ fn conditional_svg(
     probability: bool,
 ) -> Result<String> {
     let xs = series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
-    let (x0, x1) = match categories {
-        Some(c) => (-0.5, c.len() as f64 - 0.5),
-        None => padded(xs),
-    };
+    let (x0, x1) = x_range(categories, xs);
     let (y0, y1) = if probability {
         (0.0, 1.0)
     } else {
@@ -150,36 +150,7 @@ fn conditional_svg(
             .y_label_area_size(54)
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(draw_err)?;
-        let cat_label = |v: &f64| -> String {
-            match categories {
-                Some(c) => {
-                    let r = v.round();
-                    if (v - r).abs() < 1e-9 && r >= 0.0 && (r as usize) < c.len() {
-                        c[r as usize].clone()
-                    } else {
-                        String::new()
-                    }
-                }
-                None => tick(*v),
-            }
-        };
-        chart
-            .configure_mesh()
-            .light_line_style(WHITE)
-            .bold_line_style(grid())
-            .x_desc(x_label)
-            .y_desc(y_label)
-            .x_labels(match categories {
-                Some(c) => 2 * c.len() + 1,
-                None => 5,
-            })
-            .y_labels(5)
-            .x_label_formatter(&cat_label)
-            .y_label_formatter(&|y| tick(*y))
-            .label_style(("sans-serif", 11))
-            .axis_desc_style(("sans-serif", 12))
-            .draw()
-            .map_err(draw_err)?;
+        small_mesh(&mut chart, x_label, y_label, categories)?;
         for (k, s) in series.iter().enumerate() {
             let colour = COLOURS[k % COLOURS.len()];
             let pts: Vec<(f64, f64)> = s
