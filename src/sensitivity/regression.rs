@@ -189,9 +189,9 @@ pub fn prcc(x: &[Vec<f64>], y: &[f64], level: f64) -> Result<RegressionIndices, 
     cols.push(ranks(y));
     let r = correlation_or_error(&cols, k)?;
     let p = k + 1;
-    let inv = invert(&r, p).ok_or_else(|| {
-        AnalysisError::Invalid("the factors' ranks are collinear over the rows used".into())
-    })?;
+    let Some(inv) = invert(&r, p) else {
+        return exact_rank_fit(&r, k, n, level);
+    };
     let z = normal_critical(level);
     let se = 1.0 / ((n - 3 - (k - 1)) as f64).sqrt();
     let mut coef = Vec::new();
@@ -216,9 +216,62 @@ pub fn prcc(x: &[Vec<f64>], y: &[f64], level: f64) -> Result<RegressionIndices, 
     })
 }
 
+/// PRCC when the rank correlation matrix with the output is singular but
+/// the factors' own is not: the output's ranks are then an exact linear
+/// function of the factors' (R² = 1 on ranks; e.g. the output a monotone
+/// function of one factor alone). With nothing left unexplained, a factor
+/// in that fit has partial correlation ±1 (the sign of its coefficient)
+/// and one outside it (coefficient 0) has none: NaN, a value that does not
+/// exist, which the report shows as "–" and ranking.csv leaves empty.
+/// Singular factors' ranks are an error, as before.
+fn exact_rank_fit(
+    r: &[f64],
+    k: usize,
+    n: usize,
+    level: f64,
+) -> Result<RegressionIndices, AnalysisError> {
+    let p = k + 1;
+    let rxx: Vec<f64> = (0..k * k).map(|e| r[(e / k) * p + e % k]).collect();
+    let inv = invert(&rxx, k).ok_or_else(|| {
+        AnalysisError::Invalid("the factors' ranks are collinear over the rows used".into())
+    })?;
+    // The standardised coefficients of the output's ranks on the factors'.
+    let beta: Vec<f64> = (0..k)
+        .map(|i| (0..k).map(|j| inv[i * k + j] * r[j * p + k]).sum())
+        .collect();
+    let coef: Vec<f64> = beta
+        .iter()
+        .map(|&b| if b.abs() < 1e-9 { f64::NAN } else { b.signum() })
+        .collect();
+    let ci = coef.iter().map(|&c| Interval { low: c, high: c }).collect();
+    Ok(RegressionIndices {
+        coef,
+        ci,
+        r2: 1.0,
+        n,
+        level,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_output_whose_ranks_are_one_factors_has_prcc_one_for_it_and_none_for_the_others() {
+        // y = x0³ (ranks of y = ranks of x0), x1 unrelated: before, the
+        // singular rank correlation matrix gave "collinear" and no ranking.
+        let x0: Vec<f64> = (0..60).map(|i| f64::from((i * 7) % 60)).collect();
+        let x1: Vec<f64> = (0..60).map(|i| f64::from((i * 13) % 17)).collect();
+        let y: Vec<f64> = x0.iter().map(|v| -v.powi(3)).collect();
+        let p = prcc(&[x0.clone(), x1.clone()], &y, 0.95).unwrap();
+        assert_eq!(p.coef[0], -1.0);
+        assert!(p.coef[1].is_nan(), "{:?}", p.coef);
+        assert_eq!((p.ci[0].low, p.ci[0].high, p.r2), (-1.0, -1.0, 1.0));
+        // Factors collinear among themselves are still an error.
+        let twice: Vec<f64> = x0.iter().map(|v| 2.0 * v).collect();
+        assert!(prcc(&[x0, twice], &y, 0.95).is_err());
+    }
 
     #[test]
     fn ranks_average_ties() {
