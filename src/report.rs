@@ -864,10 +864,11 @@ fn ranks_its_own_rows(s: &Value, space: &Space) -> bool {
     !matches!(sampler, "saltelli" | "morris") && space.k() > 0
 }
 
-/// The outputs a Monte Carlo report ranks: the model's headline outputs
-/// and events, among the run's columns.
-fn headline_outputs(cols: &Columns) -> Vec<String> {
-    ranking::headline_outputs(&cols.names)
+/// Whether an event's column (0 or 1 per row) holds both: an event that
+/// happens in some rows and not in all.
+fn varies(event: &[f64]) -> bool {
+    let k = event.iter().filter(|&&v| v == 1.0).count();
+    k > 0 && k < event.len()
 }
 
 /// The headline outputs among the columns: those shown as quantiles, and
@@ -900,7 +901,7 @@ fn no_ranking_reason(s: &Value, cols: &Columns, space: &Space) -> Option<String>
             "This run wrote no per-scenario rows (--format none), and the ranking is computed from them: run it with --format csv or parquet to see which factors matter.".into(),
         );
     }
-    if headline_outputs(cols).is_empty() {
+    if ranking::headline_outputs(&cols.names).is_empty() {
         return Some(
             "The run wrote none of its model's headline outputs, which the ranking ranks; add them to the study's outputs, or rank others with chairsim rank DIR --method given-data --output NAME.".into(),
         );
@@ -914,7 +915,7 @@ fn default_ranking(s: &Value, cols: &Columns, space: &Space) -> Option<Ranking> 
     if !ranks_its_own_rows(s, space) || cols.names.is_empty() {
         return None;
     }
-    let outputs = headline_outputs(cols);
+    let outputs = ranking::headline_outputs(&cols.names);
     if outputs.is_empty() {
         return None;
     }

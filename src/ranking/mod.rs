@@ -661,6 +661,30 @@ fn prefixes(n: u64, start: u64) -> Vec<u64> {
     v
 }
 
+/// An index of independent rows on the prefixes 16, 32, … (from `start`)
+/// and on all of them: `at(x, y)` on each prefix of the factor columns `x`
+/// and the output `y` gives its values and intervals (`None`: none there).
+fn row_prefix_curve(
+    x: &[Vec<f64>],
+    y: &[f64],
+    start: u64,
+    mut at: impl FnMut(&[Vec<f64>], &[f64]) -> Option<(Vec<f64>, Vec<Interval>)>,
+) -> Vec<ConvergencePoint> {
+    prefixes(y.len() as u64, start)
+        .into_iter()
+        .filter_map(|n| {
+            let n = n as usize;
+            let xs: Vec<Vec<f64>> = x.iter().map(|c| c[..n].to_vec()).collect();
+            let (values, ci) = at(&xs, &y[..n])?;
+            Some(ConvergencePoint {
+                n: n as u64,
+                values,
+                ci,
+            })
+        })
+        .collect()
+}
+
 fn around(x: f64, h: f64) -> Interval {
     Interval {
         low: x - h,
@@ -948,19 +972,9 @@ pub fn compute_ranking(
                         .map_err(|e| e.to_string());
                     let convergence = if indices.is_ok() {
                         let start = ((k + 4) as u64).next_power_of_two().max(CONVERGENCE_START);
-                        prefixes(y.len() as u64, start)
-                            .into_iter()
-                            .filter_map(|n| {
-                                let n = n as usize;
-                                let xs: Vec<Vec<f64>> = x.iter().map(|c| c[..n].to_vec()).collect();
-                                let r = f(&xs, &y[..n], confidence).ok()?;
-                                Some(ConvergencePoint {
-                                    n: n as u64,
-                                    values: r.coef,
-                                    ci: r.ci,
-                                })
-                            })
-                            .collect()
+                        row_prefix_curve(x, y, start, |xs, ys| {
+                            f(xs, ys, confidence).ok().map(|r| (r.coef, r.ci))
+                        })
                     } else {
                         Vec::new()
                     };
@@ -1082,30 +1096,16 @@ pub fn given_data_ranking(
                 resamples: RESAMPLES / 5,
                 ..opts
             };
-            let convergence = if indices.is_ok() {
-                prefixes(y.len() as u64, 64)
-                    .into_iter()
-                    .filter_map(|n| {
-                        let n = n as usize;
-                        let xs: Vec<Vec<f64>> = x.iter().map(|c| c[..n].to_vec()).collect();
-                        if n == y.len() {
-                            let main = &indices.as_ref().ok()?[0];
-                            return Some(ConvergencePoint {
-                                n: n as u64,
-                                values: main.values.clone(),
-                                ci: main.ci.clone(),
-                            });
-                        }
-                        let r = given_data::first_order(&xs, &kinds, &y[..n], &curve_opts).ok()?;
-                        Some(ConvergencePoint {
-                            n: n as u64,
-                            values: r.s1,
-                            ci: r.ci,
-                        })
-                    })
-                    .collect()
-            } else {
-                Vec::new()
+            let convergence = match &indices {
+                Ok(sets) => row_prefix_curve(&x, &y, 64, |xs, ys| {
+                    if ys.len() == y.len() {
+                        return Some((sets[0].values.clone(), sets[0].ci.clone()));
+                    }
+                    given_data::first_order(xs, &kinds, ys, &curve_opts)
+                        .ok()
+                        .map(|r| (r.s1, r.ci))
+                }),
+                Err(_) => Vec::new(),
             };
             OutputRanking {
                 output: outputs[o].clone(),

@@ -19,7 +19,7 @@ use plotters::prelude::*;
 
 use super::{
     COLOURS, Columns, Result, axis_label, draw_err, esc, figure, fmt, grid, padded, small_mesh,
-    x_range,
+    varies, x_range,
 };
 use crate::ranking::Ranking;
 use crate::sampling::dist::Distribution;
@@ -364,10 +364,7 @@ pub(super) fn section(
     // The grid's cells: the first headline output's p50 / p95 and the
     // probability of the first event that happens at all.
     let q = quantities.first();
-    let e = events.iter().find(|e| {
-        let p = proportion(column(e).unwrap_or(&[]), &(0..rows).collect::<Vec<_>>());
-        p.successes > 0 && p.successes < p.n
-    });
+    let e = events.iter().find(|e| column(e).is_some_and(varies));
     for (i, &a) in categorical.iter().enumerate() {
         for &b in &categorical[i + 1..] {
             let (na, nb) = (&space.factors[a].name, &space.factors[b].name);

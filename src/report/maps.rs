@@ -17,7 +17,7 @@ use std::fmt::Write as _;
 use plotters::prelude::*;
 use serde_json::Value;
 
-use super::{Columns, Result, axis_label, draw_err, esc, figure, fmt, tick};
+use super::{Columns, Result, axis_label, draw_err, esc, figure, fmt, tick, varies};
 use crate::sampling::space::Space;
 use crate::study::DEFAULT_EVENT_LIMIT;
 
@@ -239,12 +239,7 @@ pub(super) fn section(
     // limit (their 95th percentile).
     let mapped: Vec<(String, bool, f64)> = events
         .iter()
-        .filter(|e| {
-            column(e).is_some_and(|c| {
-                let k = c.iter().filter(|&&v| v == 1.0).count();
-                k > 0 && k < c.len()
-            })
-        })
+        .filter(|e| column(e).is_some_and(varies))
         .map(|e| (e.clone(), true, limit_of(e).unwrap_or(DEFAULT_EVENT_LIMIT)))
         .chain(limits.iter().filter_map(|(name, l)| {
             let real = !events.contains(name) && column(name).is_some();
