@@ -9,14 +9,16 @@
 //! ([`sensitivity`]) and rankings ([`ranking`]) → report ([`report`]). Each
 //! model is a folder of [`models`] (`crash`, `ride`) behind the
 //! [`models::Model`] trait; [`gpu`] is the model-generic WGSL host. Shared
-//! leaves: [`error`], [`num`] (the number trait, vec2), [`registry`]. The
-//! modules depend on each other one way, and a stage names no concrete
-//! model: the `architecture` test below checks both.
+//! leaves: [`error`], [`html`] (escaping, numbers for people), [`num`] (the
+//! number trait, vec2), [`registry`]. The modules depend on each other one
+//! way, and a stage names no concrete model: the `architecture` test below
+//! checks both.
 
 pub mod bench;
 pub mod comfort;
 pub mod error;
 pub mod gpu;
+pub mod html;
 pub mod limits;
 pub mod models;
 pub mod num;
@@ -484,7 +486,12 @@ mod architecture {
         forbid("gpu", "models", "the GPU host is generic over the model");
         // The shared leaves use nothing of the crate (error: the registry,
         // for its "did you mean" suggestions).
-        for (m, allowed) in [("registry", ""), ("num", ""), ("error", "registry")] {
+        for (m, allowed) in [
+            ("registry", ""),
+            ("num", ""),
+            ("html", ""),
+            ("error", "registry"),
+        ] {
             for n in graph.get(m).into_iter().flatten() {
                 if n != allowed {
                     broken.push(format!("{m} uses {n}: it is a shared leaf"));

@@ -42,6 +42,14 @@ pub struct Panel {
     pub series: Vec<(String, Vec<f64>)>,
 }
 
+/// A moment marked on every panel of a trace plot: a dashed vertical
+/// line, numbered, with the number and `label` listed beside the top panel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Marker {
+    pub time_s: f64,
+    pub label: String,
+}
+
 /// Line colours (the Tableau 10 palette: distinct, readable on white).
 const COLOURS: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
@@ -59,6 +67,10 @@ const COLOURS: [RGBColor; 10] = [
 const WIDTH: u32 = 1000;
 const PANEL_HEIGHT: u32 = 280;
 const TITLE_HEIGHT: u32 = 40;
+/// The trace plot's right-hand column, where the legends and the event
+/// list go: off the data, whatever the lines do.
+const LEGEND_WIDTH: u32 = 250;
+const MARKER_COLOUR: RGBColor = RGBColor(214, 39, 40);
 
 /// Range of the finite values, widened when empty or degenerate so the axis
 /// has a non-zero span, and padded by 5 % so lines do not sit on the frame.
@@ -107,7 +119,9 @@ fn write_svg(path: &Path, svg: &str) -> Result<(), PlotError> {
 }
 
 /// Plots time traces as stacked panels sharing the time axis (s), one line
-/// per series with a legend per panel, and writes the SVG to `path`.
+/// per series with a legend per panel beside it, and the `markers` as
+/// numbered dashed lines across every panel (listed beside the top one);
+/// writes the SVG to `path`.
 ///
 /// Every series must have one value per entry of `time_s`; non-finite values
 /// break the line.
@@ -116,6 +130,7 @@ pub fn plot_trace_svg(
     title: &str,
     time_s: &[f64],
     panels: &[Panel],
+    markers: &[Marker],
 ) -> Result<(), PlotError> {
     if panels.is_empty() {
         return Err(PlotError::Input("no panels".into()));
@@ -134,11 +149,16 @@ pub fn plot_trace_svg(
             }
         }
     }
-    let svg = render_trace(title, time_s, panels)?;
+    let svg = render_trace(title, time_s, panels, markers)?;
     write_svg(path, &svg)
 }
 
-fn render_trace(title: &str, time_s: &[f64], panels: &[Panel]) -> Result<String, PlotError> {
+fn render_trace(
+    title: &str,
+    time_s: &[f64],
+    panels: &[Panel],
+    markers: &[Marker],
+) -> Result<String, PlotError> {
     let height = TITLE_HEIGHT + PANEL_HEIGHT * panels.len() as u32;
     let (t0, t1) = {
         let (lo, hi) = time_s
@@ -150,11 +170,22 @@ fn render_trace(title: &str, time_s: &[f64], panels: &[Panel]) -> Result<String,
         if lo > hi {
             (0.0, 1.0)
         } else if hi > lo {
+            // A trace from the onset starts a step after 0: the axis
+            // starts at 0, so its first tick is there.
+            let lo = if lo > 0.0 && lo < 0.05 * (hi - lo) {
+                0.0
+            } else {
+                lo
+            };
             (lo, hi)
         } else {
             (lo, lo + 1.0)
         }
     };
+    let markers: Vec<&Marker> = markers
+        .iter()
+        .filter(|m| m.time_s.is_finite() && (t0..=t1).contains(&m.time_s))
+        .collect();
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
@@ -162,8 +193,9 @@ fn render_trace(title: &str, time_s: &[f64], panels: &[Panel]) -> Result<String,
         let body = root.titled(title, ("sans-serif", 24)).map_err(draw_err)?;
         let areas = body.split_evenly((panels.len(), 1));
         for (k, (area, panel)) in areas.iter().zip(panels).enumerate() {
+            let (plot_area, legend_area) = area.split_horizontally(WIDTH - LEGEND_WIDTH);
             let (y0, y1) = padded_range(panel.series.iter().flat_map(|(_, ys)| ys.iter().copied()));
-            let mut chart = ChartBuilder::on(area)
+            let mut chart = ChartBuilder::on(&plot_area)
                 .margin(10)
                 .x_label_area_size(40)
                 .y_label_area_size(80)
@@ -172,51 +204,123 @@ fn render_trace(title: &str, time_s: &[f64], panels: &[Panel]) -> Result<String,
             let mut mesh = chart.configure_mesh();
             mesh.y_desc(panel.y_label.as_str())
                 .label_style(("sans-serif", 14))
-                .axis_desc_style(("sans-serif", 16));
+                .axis_desc_style(("sans-serif", 16))
+                .x_label_formatter(&|t| crate::html::tick(*t))
+                .y_label_formatter(&|y| crate::html::tick(*y))
+                .light_line_style(WHITE.mix(0.0));
             // The shared time axis is named once, under the bottom panel.
             if k + 1 == panels.len() {
                 mesh.x_desc("time (s)");
             }
             mesh.draw().map_err(draw_err)?;
-            for (s, (name, ys)) in panel.series.iter().enumerate() {
+            for (s, (_, ys)) in panel.series.iter().enumerate() {
                 let style = COLOURS[s % COLOURS.len()].stroke_width(2);
-                let runs = finite_runs(time_s, ys);
-                // One legend entry per series, however many pieces it has.
-                let mut labelled = false;
-                for run in runs {
-                    let drawn = chart
+                for run in finite_runs(time_s, ys) {
+                    chart
                         .draw_series(LineSeries::new(run, style))
                         .map_err(draw_err)?;
-                    if !labelled {
-                        drawn.label(name.as_str()).legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], style)
-                        });
-                        labelled = true;
-                    }
-                }
-                if !labelled {
-                    // No finite value: still list the series in the legend.
-                    chart
-                        .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
-                        .map_err(draw_err)?
-                        .label(name.as_str())
-                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
                 }
             }
-            if !panel.series.is_empty() {
+            for (i, m) in markers.iter().enumerate() {
+                let dashes = dashed_vertical(m.time_s, y0, y1);
                 chart
-                    .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperRight)
-                    .label_font(("sans-serif", 14))
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(BLACK)
-                    .draw()
+                    .draw_series(
+                        dashes
+                            .into_iter()
+                            .map(|d| PathElement::new(d, MARKER_COLOUR.stroke_width(1))),
+                    )
+                    .map_err(draw_err)?;
+                // The number at the top, staggered so close events stay legible.
+                let stagger = (i % 3) as f64 * 0.07;
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        format!("{}", i + 1),
+                        (
+                            m.time_s + 0.004 * (t1 - t0),
+                            y1 - (0.02 + stagger) * (y1 - y0),
+                        ),
+                        ("sans-serif", 13).into_font().color(&MARKER_COLOUR),
+                    )))
                     .map_err(draw_err)?;
             }
+            draw_legend(&legend_area, panel, if k == 0 { &markers } else { &[] })?;
         }
         root.present().map_err(draw_err)?;
     }
     Ok(svg)
+}
+
+/// A vertical dashed line at `t` from `y0` to `y1`, as dash segments.
+fn dashed_vertical(t: f64, y0: f64, y1: f64) -> Vec<Vec<(f64, f64)>> {
+    const DASHES: usize = 40;
+    let step = (y1 - y0) / DASHES as f64;
+    (0..DASHES)
+        .step_by(2)
+        .map(|d| vec![(t, y0 + d as f64 * step), (t, y0 + (d as f64 + 1.0) * step)])
+        .collect()
+}
+
+/// A panel's legend in the column beside it: a line swatch and the name
+/// per series, then (beside the top panel) the numbered markers.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    panel: &Panel,
+    markers: &[&Marker],
+) -> Result<(), PlotError> {
+    let font = ("sans-serif", 14).into_font();
+    let mut y = 16i32;
+    for (s, (name, _)) in panel.series.iter().enumerate() {
+        let style = COLOURS[s % COLOURS.len()].stroke_width(2);
+        area.draw(&PathElement::new(vec![(8, y), (32, y)], style))
+            .map_err(draw_err)?;
+        area.draw(&Text::new(name.as_str(), (40, y - 7), font.clone()))
+            .map_err(draw_err)?;
+        y += 20;
+    }
+    if !markers.is_empty() {
+        y += 8;
+        let marker_font = ("sans-serif", 13).into_font().color(&MARKER_COLOUR);
+        for (i, m) in markers.iter().enumerate() {
+            let text = format!(
+                "{} {} s: {}",
+                i + 1,
+                crate::html::tick(round_time(m.time_s)),
+                m.label
+            );
+            // Long labels wrap at a word onto a second line.
+            let (first, rest) = wrap(&text, 34);
+            area.draw(&Text::new(first, (8, y - 7), marker_font.clone()))
+                .map_err(draw_err)?;
+            y += 17;
+            if let Some(rest) = rest {
+                area.draw(&Text::new(
+                    format!("   {rest}"),
+                    (8, y - 7),
+                    marker_font.clone(),
+                ))
+                .map_err(draw_err)?;
+                y += 17;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A time to the 0.1 ms, as events are read.
+fn round_time(t_s: f64) -> f64 {
+    (t_s * 1e4).round() / 1e4
+}
+
+/// `text` split at the last space before `width` characters, if longer.
+fn wrap(text: &str, width: usize) -> (String, Option<String>) {
+    if text.chars().count() <= width {
+        return (text.to_string(), None);
+    }
+    let cut: String = text.chars().take(width).collect();
+    match cut.rfind(' ') {
+        Some(at) if at > 0 => (text[..at].to_string(), Some(text[at + 1..].to_string())),
+        _ => (cut.clone(), Some(text[cut.len()..].to_string())),
+    }
 }
 
 /// Plots a histogram of `values` with `bins` equal-width bins over the range
@@ -338,7 +442,7 @@ mod tests {
                 ],
             },
         ];
-        plot_trace_svg(&path, "scenario 17 & co", &t, &panels).unwrap();
+        plot_trace_svg(&path, "scenario 17 & co", &t, &panels, &[]).unwrap();
         let svg = std::fs::read_to_string(&path).unwrap();
         assert!(svg.starts_with("<svg"), "{}", &svg[..60]);
         assert!(svg.trim_end().ends_with("</svg>"));
@@ -366,9 +470,80 @@ mod tests {
             assert_eq!(mode(&path), mode(&plain));
         }
         // Overwrites in place.
-        plot_trace_svg(&path, "again", &t, &panels[..1]).unwrap();
+        plot_trace_svg(&path, "again", &t, &panels[..1], &[]).unwrap();
         assert!(std::fs::read_to_string(&path).unwrap().contains("again"));
         assert_eq!(files_in(dir.path()), vec!["trace.svg"]);
+    }
+
+    /// The texts of an SVG with their x positions.
+    fn texts(svg: &str) -> Vec<(f64, String)> {
+        svg.split("<text ")
+            .skip(1)
+            .map(|t| {
+                let x = t.split("x=\"").nth(1).unwrap().split('"').next().unwrap();
+                let body = t.split('>').nth(1).unwrap().split('<').next().unwrap();
+                (x.parse().unwrap(), body.trim().to_string())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn trace_marks_events_with_plain_ticks_and_legends_beside_the_data() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("trace.svg");
+        // A trace from the first step (not 0) to 0.9 s with values in the
+        // tens of thousands, as a contact force is.
+        let t: Vec<f64> = (1..=900).map(|i| i as f64 * 1e-3).collect();
+        let force: Vec<f64> = t.iter().map(|t| 25_000.0 * (t * 3.0).sin().abs()).collect();
+        let panels = vec![Panel {
+            y_label: "contact force (N)".into(),
+            series: vec![("obstacle_force_n".into(), force)],
+        }];
+        let markers = vec![
+            Marker {
+                time_s: 0.2203,
+                label: "first contact: knee on the table".into(),
+            },
+            Marker {
+                time_s: 0.3329,
+                label: "head acceleration peak: 64.2 g".into(),
+            },
+            Marker {
+                time_s: 7.0,
+                label: "after the trace: not drawn".into(),
+            },
+        ];
+        plot_trace_svg(&path, "t", &t, &panels, &markers).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        let texts = texts(&svg);
+        let legend_x = f64::from(WIDTH - LEGEND_WIDTH);
+        let find = |s: &str| {
+            texts
+                .iter()
+                .find(|(_, t)| t.contains(s))
+                .unwrap_or_else(|| panic!("no text {s:?} in {texts:?}"))
+        };
+        // Legends and the event list sit in the column beside the data.
+        assert!(find("obstacle_force_n").0 > legend_x);
+        assert!(find("0.2203 s: first contact").0 > legend_x);
+        assert!(find("0.3329 s: head acceleration").0 > legend_x);
+        assert!(!svg.contains("after the trace"));
+        // Numbered at the lines, inside the plot.
+        let numbers: Vec<f64> = texts
+            .iter()
+            .filter(|(_, t)| t == "1" || t == "2")
+            .map(|(x, _)| *x)
+            .collect();
+        assert_eq!(numbers.len(), 2, "{texts:?}");
+        assert!(numbers.iter().all(|x| *x < legend_x));
+        // Ticks as people write them: no "25000.0", and time from 0.
+        let ticks: Vec<&str> = texts.iter().map(|(_, t)| t.as_str()).collect();
+        assert!(ticks.contains(&"0") && ticks.contains(&"0.2"), "{ticks:?}");
+        assert!(
+            ticks.iter().any(|t| *t == "20000" || *t == "25000"),
+            "{ticks:?}"
+        );
+        assert!(!ticks.iter().any(|t| t.ends_with(".0")), "{ticks:?}");
     }
 
     #[test]
@@ -379,9 +554,9 @@ mod tests {
             y_label: "x (m)".into(),
             series: vec![("short".into(), vec![1.0])],
         }];
-        let err = plot_trace_svg(&path, "t", &[0.0, 1.0], &panels).unwrap_err();
+        let err = plot_trace_svg(&path, "t", &[0.0, 1.0], &panels, &[]).unwrap_err();
         assert!(matches!(err, PlotError::Input(_)), "{err}");
-        assert!(plot_trace_svg(&path, "t", &[0.0], &[]).is_err());
+        assert!(plot_trace_svg(&path, "t", &[0.0], &[], &[]).is_err());
         assert!(files_in(dir.path()).is_empty());
         let missing = dir.path().join("no/such/dir/x.svg");
         let ok_panels = vec![Panel {
@@ -389,7 +564,7 @@ mod tests {
             series: vec![("s".into(), vec![1.0])],
         }];
         assert!(matches!(
-            plot_trace_svg(&missing, "t", &[0.0], &ok_panels),
+            plot_trace_svg(&missing, "t", &[0.0], &ok_panels, &[]),
             Err(PlotError::Io { .. })
         ));
     }

@@ -618,36 +618,7 @@ fn read_columns(
 // ---------------------------------------------------------------------------
 // HTML
 
-fn esc(s: &str) -> String {
-    let mut o = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => o.push_str("&amp;"),
-            '<' => o.push_str("&lt;"),
-            '>' => o.push_str("&gt;"),
-            '"' => o.push_str("&quot;"),
-            _ => o.push(c),
-        }
-    }
-    o
-}
-
-/// A number for people: 4 significant digits, plain or scientific.
-fn fmt(x: f64) -> String {
-    if !x.is_finite() {
-        return "–".to_string();
-    }
-    if x == 0.0 {
-        return "0".to_string();
-    }
-    let a = x.abs();
-    if (1e-3..1e5).contains(&a) {
-        let digits = (3 - a.log10().floor() as i32).max(0) as usize;
-        format!("{x:.digits$}")
-    } else {
-        format!("{x:.3e}")
-    }
-}
+use crate::html::{escape as esc, number as fmt, tick};
 
 /// A varied parameter's distribution (summary.json's `distribution`, as
 /// the study wrote it) as people read it, with the parameter's `unit`:
@@ -1530,15 +1501,6 @@ fn padded(values: impl Iterator<Item = f64>) -> (f64, f64) {
         0.5
     };
     (lo - pad, hi + pad)
-}
-
-fn tick(x: f64) -> String {
-    let s = fmt(x);
-    if s.contains('.') && !s.contains('e') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
 }
 
 #[cfg(test)]

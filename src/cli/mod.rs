@@ -22,7 +22,7 @@ use chairsim::limits;
 use chairsim::models::crash::params;
 use chairsim::models::crash::{self, CRASH_OUTPUTS, TRACE_COLUMNS};
 use chairsim::models::{Crash, Ride};
-use chairsim::registry::{Kind, OutputSpec, ParamSpec};
+use chairsim::registry::{Kind, OutputKind, OutputSpec, ParamSpec};
 use chairsim::run::output::write_atomically;
 use chairsim::run::{self, Precision, RunOptions};
 use chairsim::study::{ModelKind as StudyModel, Study};
@@ -240,6 +240,12 @@ pub struct SimulateArgs {
     /// Plot the time history as SVG, one panel per unit.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+    /// Write where the occupant goes as a self-contained HTML page: the
+    /// wheelchair, occupant, belts and obstacle in the x-z plane over time,
+    /// with contact, wheel lift, tip and head-acceleration peak marked
+    /// (crash studies).
+    #[arg(long, value_name = "FILE.html")]
+    pub animate: Option<PathBuf>,
     /// Record a --trace / --plot row every N integration steps (of dt_ms each).
     #[arg(long, value_name = "N", default_value_t = 1, value_parser = count_parser())]
     pub trace_every: usize,
@@ -632,23 +638,124 @@ fn simulate_cmd(args: SimulateArgs) -> Result<ExitCode> {
     study.apply_overrides(args.set.iter().map(String::as_str))?;
     print_warnings(&study);
     if study.model == StudyModel::Ride {
+        if args.animate.is_some() {
+            return Err(chairsim::error::Error::Input {
+                file: "command line".to_string(),
+                field: "--animate".to_string(),
+                message: "draws the crash model's occupant and wheelchair; for a ride study use \
+                          --trace or --plot"
+                    .to_string(),
+            }
+            .into());
+        }
         return simulate_ride(&args, &study);
     }
     let params = study.nominal::<Crash>();
-    let values = if args.trace.is_some() || args.plot.is_some() {
-        let (outcome, rows) =
-            crash::simulate_traced(&params, study.tables::<Crash>(), args.trace_every);
-        if let Some(path) = &args.trace {
-            write_trace(path, TRACE_COLUMNS, &rows)?;
-        }
-        if let Some(path) = &args.plot {
-            plot_trace(path, &study, TRACE_COLUMNS, PLOT_PANELS, &rows)?;
-        }
-        outcome.values()
-    } else {
-        crash::simulate(&params, study.tables::<Crash>()).values()
+    if args.trace.is_none() && args.plot.is_none() && args.animate.is_none() {
+        let values = crash::simulate(&params, study.tables::<Crash>()).values();
+        return print_outcome(CRASH_OUTPUTS, &values);
+    }
+    let every = crash::scene::RecordEvery {
+        trace_steps: if args.trace.is_some() || args.plot.is_some() {
+            args.trace_every
+        } else {
+            0
+        },
+        frame_steps: if args.animate.is_some() {
+            animation_frame_steps(params.dt_ms)
+        } else {
+            0
+        },
     };
+    let recording = crash::scene::simulate_recorded(&params, study.tables::<Crash>(), every);
+    let values = recording.outcome.values();
+    let markers: Vec<chairsim::plot::Marker> = recording
+        .scene
+        .events
+        .iter()
+        .map(|e| chairsim::plot::Marker {
+            time_s: e.time_s,
+            label: e.label.clone(),
+        })
+        .collect();
+    if let Some(path) = &args.trace {
+        write_trace(path, TRACE_COLUMNS, &recording.trace)?;
+    }
+    if let Some(path) = &args.plot {
+        plot_trace(
+            path,
+            &study,
+            TRACE_COLUMNS,
+            PLOT_PANELS,
+            &recording.trace,
+            &markers,
+        )?;
+    }
+    if let Some(path) = &args.animate {
+        let summary: Vec<(String, String)> = ANIMATION_SUMMARY
+            .iter()
+            .filter_map(|name| {
+                let at = CRASH_OUTPUTS.iter().position(|s| s.name == *name)?;
+                Some((
+                    name.to_string(),
+                    output_text(&CRASH_OUTPUTS[at], values[at]),
+                ))
+            })
+            .collect();
+        let html = crash::animation::animation_html(&study.name, &recording.scene, &summary);
+        write_atomically(path, |w| w.write_all(html.as_bytes()))
+            .with_context(|| format!("cannot write `{}`", path.display()))?;
+    }
     print_outcome(CRASH_OUTPUTS, &values)
+}
+
+/// The outputs the animation page states under the figure.
+const ANIMATION_SUMMARY: &[&str] = &[
+    "head_excursion_m",
+    "knee_excursion_m",
+    "pelvis_slide_m",
+    "wheelchair_travel_m",
+    "wheelchair_pitch_max_deg",
+    "contact",
+    "contact_part",
+    "contact_time_s",
+    "impact_speed_mps",
+    "head_peak_g",
+    "hic15",
+    "tipped_over",
+    "ejected",
+    "status",
+];
+
+/// Steps between animation frames: one frame per simulated millisecond
+/// (at least one step), smooth at the page's slow-motion speeds and a few
+/// hundred kB for a second and a half of crash.
+fn animation_frame_steps(dt_ms: f64) -> usize {
+    let steps = (1.0 / dt_ms).round();
+    if steps.is_finite() && steps >= 1.0 {
+        steps as usize
+    } else {
+        1
+    }
+}
+
+/// One output's value as people read it: a number with its unit, yes/no,
+/// a label, or "missing" for an event that did not happen.
+fn output_text(spec: &OutputSpec, v: f64) -> String {
+    match spec.kind {
+        OutputKind::Bool => (if v != 0.0 { "yes" } else { "no" }).to_string(),
+        OutputKind::Label(_) => match run::output_json(spec, v) {
+            Value::String(s) => s,
+            other => other.to_string(),
+        },
+        OutputKind::Real if !v.is_finite() => "missing (the event did not happen)".to_string(),
+        OutputKind::Real => {
+            let unit = if spec.unit == "-" { "" } else { spec.unit };
+            format!("{} {unit}", chairsim::html::number(v))
+                .trim_end()
+                .to_string()
+        }
+    }
 }
 
 /// `simulate` for a ride study: the nominal scenario in f64.
@@ -668,6 +775,7 @@ fn simulate_ride(args: &SimulateArgs, study: &Study) -> Result<ExitCode> {
                 ride::RIDE_TRACE_COLUMNS,
                 RIDE_PLOT_PANELS,
                 &rows,
+                &[],
             )?;
         }
         outcome.values()
@@ -840,6 +948,7 @@ fn plot_trace(
     columns: &[&str],
     panels: &[(&str, &[&str])],
     rows: &[Vec<f64>],
+    markers: &[chairsim::plot::Marker],
 ) -> Result<()> {
     let time: Vec<f64> = rows.iter().map(|r| r[0]).collect();
     let column = |name: &str| columns.iter().position(|c| *c == name);
@@ -857,7 +966,7 @@ fn plot_trace(
         .filter(|p| !p.series.is_empty())
         .collect();
     let title = format!("chairsim simulate: {}", study.name);
-    chairsim::plot::plot_trace_svg(path, &title, &time, &panels)
+    chairsim::plot::plot_trace_svg(path, &title, &time, &panels, markers)
         .with_context(|| format!("cannot plot `{}`", path.display()))?;
     Ok(())
 }

@@ -37,5 +37,6 @@ mod reports;
 mod ride;
 mod ride_gpu;
 mod scenarios;
+mod scene;
 mod sensitivity;
 mod shards;

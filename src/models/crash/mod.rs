@@ -1,6 +1,7 @@
 //! The crash model (docs/brief.md §2): bodies, contacts, restraints, pulse and the
 //! fixed-step integrator. Derivation in `docs/model.md`.
 
+pub mod animation;
 pub mod dynamics;
 pub mod geometry;
 pub mod gpu;
@@ -8,6 +9,7 @@ pub mod injury;
 pub mod outcome;
 pub mod params;
 pub mod pulse;
+pub mod scene;
 
 pub use outcome::{CRASH_OUTPUTS, CrashOutcome, crash_output};
 
@@ -492,66 +494,74 @@ pub fn simulate_traced<T: Real>(
     tables: &Tables<T>,
     every_steps: usize,
 ) -> (CrashOutcome<T>, Vec<Vec<f64>>) {
-    let mut rows = Vec::new();
-    let mut origin: Option<Points<T>> = None;
-    let mut angle0 = [T::zero(); 4];
-    let out = run(params, tables, every_steps.max(1), &mut |s, st, rep| {
-        let trig = Trig::of(st);
-        let o = *origin.get_or_insert_with(|| {
-            angle0 = [st.occ_q[2], st.occ_q[3], st.occ_q[4], st.chair_q[2]];
-            points(s, st, &trig)
-        });
-        let p = points(s, st, &trig);
-        let deg = 180.0 / std::f64::consts::PI;
-        let dx = |a: V2<T>, b: V2<T>| (s.facing * (a.x - b.x)).f64();
-        let dz = |a: V2<T>, b: V2<T>| (a.z - b.z).f64();
-        let q = &st.occ_q;
-        let joints = joint_angles(s, st);
-        rows.push(vec![
-            st.time_s.f64(),
-            rep.pulse_mps2.f64() / G,
-            dx(p.chair, o.chair),
-            dz(p.chair, o.chair),
-            (st.chair_q[2] - angle0[3]).f64() * deg,
-            dx(p.hip, o.hip),
-            dz(p.hip, o.hip),
-            (p.hip_on_seat - o.hip_on_seat).f64(),
-            (q[PELVIS + 2] - angle0[0]).f64() * deg,
-            (q[TORSO + 2] - angle0[1]).f64() * deg,
-            (q[HEAD + 2] - angle0[2]).f64() * deg,
-            q[SHANK + 2].f64() * deg,
-            dx(p.head, o.head),
-            dz(p.head, o.head),
-            dx(p.knee, o.knee),
-            dz(p.knee, o.knee),
-            head_acceleration(s, st, &trig, &TrackedReport::of(rep))
-                .norm()
-                .f64()
-                / G,
-            rep.seat_normal_n.f64(),
-            rep.seat_friction_n.f64().abs(),
-            rep.back_normal_n.f64(),
-            rep.foot_normal_n.f64(),
-            rep.foot_friction_n.f64().abs(),
-            rep.rear_wheel_n.f64(),
-            rep.castor_n.f64(),
-            rep.wheel_friction_n.f64().abs(),
-            rep.lap_belt_n.f64(),
-            rep.shoulder_belt_n.f64(),
-            rep.tiedown_n.f64(),
-            rep.obstacle_n.iter().map(|v| v.f64()).sum(),
-            rep.floor_n.iter().map(|v| v.f64()).sum(),
-            dynamics::mechanical_energy(s, st, tables).f64(),
-            rep.kinetic_j.f64(),
-            pelvis_behind_backrest(s, st, &trig).f64(),
-            joints[0].f64() * deg,
-            joints[1].f64() * deg,
-            joints[2].f64() * deg,
-            joint_overrun(s, st).f64() * deg,
-            rep.chest_thigh_n.f64(),
-        ]);
-    });
-    (out, rows)
+    let every = scene::RecordEvery {
+        trace_steps: every_steps.max(1),
+        frame_steps: 0,
+    };
+    let recording = scene::simulate_recorded(params, tables, every);
+    (recording.outcome, recording.trace)
+}
+
+/// One trace row ([`TRACE_COLUMNS`]) of the state after a step, measured
+/// from `origin`.
+fn trace_row<T: Real>(
+    s: &Setup<T>,
+    st: &CrashState<T>,
+    rep: &StepReport<T>,
+    tables: &Tables<T>,
+    origin: &scene::TraceOrigin<T>,
+) -> Vec<f64> {
+    let trig = Trig::of(st);
+    let (o, angle0) = (&origin.points, &origin.angles);
+    let p = points(s, st, &trig);
+    let deg = 180.0 / std::f64::consts::PI;
+    let dx = |a: V2<T>, b: V2<T>| (s.facing * (a.x - b.x)).f64();
+    let dz = |a: V2<T>, b: V2<T>| (a.z - b.z).f64();
+    let q = &st.occ_q;
+    let joints = joint_angles(s, st);
+    vec![
+        st.time_s.f64(),
+        rep.pulse_mps2.f64() / G,
+        dx(p.chair, o.chair),
+        dz(p.chair, o.chair),
+        (st.chair_q[2] - angle0[3]).f64() * deg,
+        dx(p.hip, o.hip),
+        dz(p.hip, o.hip),
+        (p.hip_on_seat - o.hip_on_seat).f64(),
+        (q[PELVIS + 2] - angle0[0]).f64() * deg,
+        (q[TORSO + 2] - angle0[1]).f64() * deg,
+        (q[HEAD + 2] - angle0[2]).f64() * deg,
+        q[SHANK + 2].f64() * deg,
+        dx(p.head, o.head),
+        dz(p.head, o.head),
+        dx(p.knee, o.knee),
+        dz(p.knee, o.knee),
+        head_acceleration(s, st, &trig, &TrackedReport::of(rep))
+            .norm()
+            .f64()
+            / G,
+        rep.seat_normal_n.f64(),
+        rep.seat_friction_n.f64().abs(),
+        rep.back_normal_n.f64(),
+        rep.foot_normal_n.f64(),
+        rep.foot_friction_n.f64().abs(),
+        rep.rear_wheel_n.f64(),
+        rep.castor_n.f64(),
+        rep.wheel_friction_n.f64().abs(),
+        rep.lap_belt_n.f64(),
+        rep.shoulder_belt_n.f64(),
+        rep.tiedown_n.f64(),
+        rep.obstacle_n.iter().map(|v| v.f64()).sum(),
+        rep.floor_n.iter().map(|v| v.f64()).sum(),
+        dynamics::mechanical_energy(s, st, tables).f64(),
+        rep.kinetic_j.f64(),
+        pelvis_behind_backrest(s, st, &trig).f64(),
+        joints[0].f64() * deg,
+        joints[1].f64() * deg,
+        joints[2].f64() * deg,
+        joint_overrun(s, st).f64() * deg,
+        rep.chest_thigh_n.f64(),
+    ]
 }
 
 /// The scenario loop: settle, then integrate from the pulse onset, updating
@@ -563,9 +573,14 @@ fn run<T: Real>(
     every: usize,
     observe: &mut Observer<T>,
 ) -> CrashOutcome<T> {
+    run_setup(&setup_of(params, tables), tables, every, observe)
+}
+
+/// A scenario's set-up, with the obstacle law the tables give.
+fn setup_of<T: Real>(params: &CrashParams<T>, tables: &Tables<T>) -> Setup<T> {
     let mut setup = Setup::new(params);
     setup.obstacle_tabulated = tables.law_deflection_m.len() >= 2;
-    run_setup(&setup, tables, every, observe)
+    setup
 }
 
 /// [`simulate`] from an already derived (and possibly modified) set-up: the
