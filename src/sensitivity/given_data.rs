@@ -202,18 +202,28 @@ pub fn first_order(
             row_class[r * k + f] = c + offsets[f] as u32;
         }
     }
-    let estimate = |draw: &mut dyn FnMut() -> usize| -> Vec<f64> {
+    // One estimate from the rows' weights (how often each row is in the
+    // sample: all 1 for the estimate itself, a resample's multiplicities
+    // for the bootstrap), in row order: a pass over memory in order
+    // rather than a random access per draw, the rows a resample leaves
+    // out (about 37 %) skipped.
+    let estimate = |weight: &dyn Fn(usize) -> u32| -> Vec<f64> {
         let mut count = vec![0.0; width];
         let mut sum = vec![0.0; width];
         let (mut total, mut total_sq) = (0.0, 0.0);
-        for _ in 0..n {
-            let r = draw();
-            let v = yc[r];
-            total += v;
-            total_sq += v * v;
-            for &c in &row_class[r * k..(r + 1) * k] {
-                count[c as usize] += 1.0;
-                sum[c as usize] += v;
+        // (With no factor there is nothing to estimate: no rows are visited.)
+        for (r, (&v, row)) in yc.iter().zip(row_class.chunks_exact(k.max(1))).enumerate() {
+            let w = weight(r);
+            if w == 0 {
+                continue;
+            }
+            let w = f64::from(w);
+            let wv = w * v;
+            total += wv;
+            total_sq += wv * v;
+            for &c in row {
+                count[c as usize] += w;
+                sum[c as usize] += wv;
             }
         }
         (0..k)
@@ -223,17 +233,21 @@ pub fn first_order(
             })
             .collect()
     };
-    let mut next = 0usize;
-    let s1 = estimate(&mut || {
-        next += 1;
-        next - 1
-    });
+    let s1 = estimate(&|_| 1);
     let boot: Vec<Vec<f64>> = (0..opts.resamples)
         .into_par_iter()
-        .map(|r| {
-            let mut rng = Xoshiro256::for_resample(opts.seed, r as u64);
-            estimate(&mut || rng.below(n))
-        })
+        .map_init(
+            || vec![0u32; n],
+            |times, r| {
+                // Resample r: n rows drawn with replacement.
+                times.fill(0);
+                let mut rng = Xoshiro256::for_resample(opts.seed, r as u64);
+                for _ in 0..n {
+                    times[rng.below(n)] += 1;
+                }
+                estimate(&|row| times[row])
+            },
+        )
         .collect();
     let ci = (0..k)
         .map(|f| {
