@@ -256,13 +256,23 @@ pub fn rank_cmd(args: RankArgs) -> anyhow::Result<ExitCode> {
     // that no run replaces the files under it.
     let held = OutDir::acquire(dir)?;
     if !dir.join("summary.json").is_file() || !dir.join("scenarios.csv").is_file() {
+        // A finished run in another format: say which, and what to do.
+        let why = if !dir.join("summary.json").is_file() {
+            "it needs scenarios.csv and summary.json, as `chairsim run` writes them".to_string()
+        } else if dir.join("scenarios.parquet").is_file() {
+            "it was written with `--format parquet`, and `rank` reads scenarios.csv: its \
+             report.html already ranks its factors (given-data); rerun the study with \
+             `--format csv` to rank it with other methods"
+                .to_string()
+        } else {
+            "it was written with `--format none`, which keeps no rows to rank: rerun the \
+             study with `--format csv`"
+                .to_string()
+        };
         return Err(Error::input(
             "command line",
             "DIR",
-            format!(
-                "`{}` is not a finished run: it needs scenarios.csv and summary.json, as `chairsim run` writes them",
-                dir.display()
-            ),
+            format!("`{}` is not a run `rank` can read: {why}", dir.display()),
         )
         .into());
     }

@@ -307,6 +307,28 @@ fn parquet_and_none_are_refused_where_only_csv_works() {
                 "{args:?}: nothing written"
             );
         }
+        // `rank` reads scenarios.csv: a finished run in another format is
+        // refused naming its format and what to do, and left as it was.
+        let out = format!("done-{format}");
+        let o = sb
+            .command()
+            .args(["run", "s.toml", "--out", &out, "--format", format])
+            .output()
+            .unwrap();
+        assert!(o.status.success());
+        let before = files_in(&sb.path(&out));
+        let o = sb
+            .command()
+            .args(["rank", &out, "--method", "prcc"])
+            .output()
+            .unwrap();
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "rank {format}: {e}");
+        assert!(
+            e.contains(&format!("--format {format}")) && e.contains("--format csv"),
+            "rank {format}: {e}"
+        );
+        assert_eq!(files_in(&sb.path(&out)), before);
     }
 }
 
