@@ -11,7 +11,7 @@ use chairsim::models::crash::{CrashOutcome, Tables, run_setup, simulate};
 
 use chairsim::num::vec2::v2;
 
-use crate::harness::crash::{RAIL_REFERENCE_FIXED, params};
+use crate::harness::crash::{HELD_CHAIR, RAIL_REFERENCE_FIXED, params};
 
 /// Every step's state and report after the onset, to `sim_duration_ms`
 /// (past the point at rest where a run ends).
@@ -191,22 +191,6 @@ fn block_below_the_slip_threshold_sticks() {
         );
     }
 }
-
-/// The rigid occupant on a chair whose wheels and seat cannot slide
-/// (every friction at its maximum), in open space, under a trapezoidal
-/// pulse (25 % rise), 1.4 s simulated: the tipping tests' set-up.
-const HELD_CHAIR: &[(&str, f64)] = &[
-    ("occupant_model", 1.0),
-    ("mu_seat", 2.0),
-    ("mu_footrest", 2.0),
-    ("mu_backrest", 2.0),
-    ("mu_wheel_floor", 2.0),
-    ("rolling_resistance", 0.5),
-    ("obstacle", 0.0),
-    ("pulse_shape", 3.0),
-    ("pulse_rise_fraction", 0.25),
-    ("sim_duration_ms", 1400.0),
-];
 
 /// Quasi-static tipping run: rigid occupant held to the chair by high
 /// friction, castors and braked wheels that do not slide, a slow ramp to a

@@ -11,7 +11,7 @@ use chairsim::models::crash::scene::{
 use chairsim::models::crash::{Tables, simulate, simulate_traced};
 
 use crate::harness::cli::Sandbox;
-use crate::harness::crash::{RAIL_REFERENCE_FIXED, params};
+use crate::harness::crash::{HELD_CHAIR, RAIL_REFERENCE_FIXED, params};
 
 fn at(name: &str) -> usize {
     SCENE_POINTS.iter().position(|p| *p == name).unwrap()
@@ -36,24 +36,12 @@ fn event(scene: &Scene, kind: EventKind) -> Option<f64> {
         .map(|e| e.time_s)
 }
 
-/// A rigid occupant held to a chair whose wheels cannot slide, in open
-/// space, under a trapezoidal pulse of `peak_g` for `duration_ms`: physics'
-/// tipping set-up (its static tip threshold is 0.35 g).
+/// Physics' tipping set-up ([`HELD_CHAIR`]: its static tip threshold is
+/// 0.35 g) under a pulse of `peak_g` for `duration_ms`.
 fn held_chair(peak_g: f64, duration_ms: f64) -> CrashParams<f64> {
-    params(&[
-        ("occupant_model", 1.0),
-        ("mu_seat", 2.0),
-        ("mu_footrest", 2.0),
-        ("mu_backrest", 2.0),
-        ("mu_wheel_floor", 2.0),
-        ("rolling_resistance", 0.5),
-        ("obstacle", 0.0),
-        ("pulse_shape", 3.0),
-        ("pulse_rise_fraction", 0.25),
-        ("sim_duration_ms", 1400.0),
-        ("pulse_peak_g", peak_g),
-        ("pulse_duration_ms", duration_ms),
-    ])
+    let mut o = HELD_CHAIR.to_vec();
+    o.extend([("pulse_peak_g", peak_g), ("pulse_duration_ms", duration_ms)]);
+    params(&o)
 }
 
 #[test]

@@ -35,3 +35,19 @@ pub const RAIL_REFERENCE_FIXED: [(&str, f64); 7] = [
     ("obstacle_stiffness_n_per_m", 2e5),
     ("obstacle_damping_ns_per_m", 400.0),
 ];
+
+/// The rigid occupant on a chair whose wheels and seat cannot slide
+/// (every friction at its maximum), in open space, under a trapezoidal
+/// pulse (25 % rise), 1.4 s simulated: the tipping tests' set-up.
+pub const HELD_CHAIR: &[(&str, f64)] = &[
+    ("occupant_model", 1.0),
+    ("mu_seat", 2.0),
+    ("mu_footrest", 2.0),
+    ("mu_backrest", 2.0),
+    ("mu_wheel_floor", 2.0),
+    ("rolling_resistance", 0.5),
+    ("obstacle", 0.0),
+    ("pulse_shape", 3.0),
+    ("pulse_rise_fraction", 0.25),
+    ("sim_duration_ms", 1400.0),
+];
