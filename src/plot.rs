@@ -217,7 +217,10 @@ fn render_trace(
                 let style = COLOURS[s % COLOURS.len()].stroke_width(2);
                 for run in finite_runs(time_s, ys) {
                     chart
-                        .draw_series(LineSeries::new(run, style))
+                        .draw_series(LineSeries::new(
+                            decimate(run, t0, t1, DECIMATE_BUCKETS),
+                            style,
+                        ))
                         .map_err(draw_err)?;
                 }
             }
@@ -248,6 +251,52 @@ fn render_trace(
         root.present().map_err(draw_err)?;
     }
     Ok(svg)
+}
+
+/// Time buckets a trace line is drawn with: about two per pixel of the
+/// plot's width, so the line looks as it would with every sample.
+const DECIMATE_BUCKETS: usize = 1400;
+
+/// A line of many points (a trace at every step: 14 000 samples of a
+/// 1.4 s crash) thinned for drawing: per time bucket of `t0`..`t1`, its
+/// first, lowest, highest and last points in time order, so every peak and
+/// trough is drawn at its value and the SVG stays a few hundred kB. Lines
+/// of at most four points per bucket are kept whole.
+fn decimate(run: Vec<(f64, f64)>, t0: f64, t1: f64, buckets: usize) -> Vec<(f64, f64)> {
+    if run.len() <= 4 * buckets || t1 <= t0 {
+        return run;
+    }
+    let bucket = |t: f64| (((t - t0) / (t1 - t0) * buckets as f64) as usize).min(buckets - 1);
+    let mut out = Vec::with_capacity(4 * buckets);
+    let mut start = 0;
+    while start < run.len() {
+        let b = bucket(run[start].0);
+        let mut end = start + 1;
+        while end < run.len() && bucket(run[end].0) == b {
+            end += 1;
+        }
+        let part = &run[start..end];
+        let (mut lo, mut hi) = (0, 0);
+        for (i, p) in part.iter().enumerate() {
+            if p.1 < part[lo].1 {
+                lo = i;
+            }
+            if p.1 > part[hi].1 {
+                hi = i;
+            }
+        }
+        let mut keep = [0, lo, hi, part.len() - 1];
+        keep.sort_unstable();
+        let mut last = usize::MAX;
+        for i in keep {
+            if i != last {
+                out.push(part[i]);
+                last = i;
+            }
+        }
+        start = end;
+    }
+    out
 }
 
 /// A vertical dashed line at `t` from `y0` to `y1`, as dash segments.
@@ -544,6 +593,55 @@ mod tests {
             "{ticks:?}"
         );
         assert!(!ticks.iter().any(|t| t.ends_with(".0")), "{ticks:?}");
+    }
+
+    #[test]
+    fn a_long_trace_is_thinned_for_drawing_keeping_its_extremes_in_order() {
+        // 100 000 samples of a fast oscillation with one sharp spike and
+        // one sharp trough.
+        let n = 100_000;
+        let run: Vec<(f64, f64)> = (0..n)
+            .map(|i| {
+                let t = i as f64 * 1e-5;
+                let y = match i {
+                    31_415 => 90.0,
+                    77_777 => -50.0,
+                    _ => (t * 2000.0).sin(),
+                };
+                (t, y)
+            })
+            .collect();
+        let (t0, t1) = (0.0, run[n - 1].0);
+        let thin = decimate(run.clone(), t0, t1, 1400);
+        assert!(
+            thin.len() <= 4 * 1400 && thin.len() > 1400,
+            "{}",
+            thin.len()
+        );
+        // The ends, the spike and the trough are kept exactly, and time
+        // still increases.
+        assert_eq!(thin[0], run[0]);
+        assert_eq!(*thin.last().unwrap(), run[n - 1]);
+        assert!(thin.contains(&run[31_415]) && thin.contains(&run[77_777]));
+        assert!(thin.windows(2).all(|w| w[0].0 < w[1].0));
+        // No stretch of time is left out: consecutive kept points are at
+        // most two buckets apart.
+        let max_gap = thin.windows(2).map(|w| w[1].0 - w[0].0).fold(0.0, f64::max);
+        assert!(max_gap <= 2.0 * (t1 - t0) / 1400.0, "{max_gap}");
+        // A short line is drawn whole.
+        let short: Vec<(f64, f64)> = run[..3000].to_vec();
+        assert_eq!(decimate(short.clone(), t0, t1, 1400), short);
+        // The plot of the long trace stays small.
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("long.svg");
+        let t: Vec<f64> = run.iter().map(|p| p.0).collect();
+        let panels = vec![Panel {
+            y_label: "y".into(),
+            series: vec![("y".into(), run.iter().map(|p| p.1).collect())],
+        }];
+        plot_trace_svg(&path, "long", &t, &panels, &[]).unwrap();
+        let size = std::fs::metadata(&path).unwrap().len();
+        assert!(size < 400_000, "{size} bytes");
     }
 
     #[test]
