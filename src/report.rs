@@ -1784,6 +1784,54 @@ type XyChart<'a, 'b> = ChartContext<
     Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
 >;
 
+/// A small chart's title, axes and their ranges.
+struct SmallAxes<'a> {
+    title: &'a str,
+    x_label: &'a str,
+    y_label: &'a str,
+    categories: Option<&'a [String]>,
+    x: (f64, f64),
+    y: (f64, f64),
+}
+
+/// A small chart (360 px wide, `height` tall) with its axes drawn by
+/// [`small_mesh`], its content by `draw` and, with `legend`, the labelled
+/// series' legend at the upper left: the scatter plots' and the
+/// conditional views' one frame.
+fn small_chart(
+    height: u32,
+    axes: &SmallAxes<'_>,
+    legend: bool,
+    draw: impl FnOnce(&mut XyChart<'_, '_>) -> Result<()>,
+) -> Result<String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (360, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(axes.title, ("sans-serif", 14))
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(54)
+            .build_cartesian_2d(axes.x.0..axes.x.1, axes.y.0..axes.y.1)
+            .map_err(draw_err)?;
+        small_mesh(&mut chart, axes.x_label, axes.y_label, axes.categories)?;
+        draw(&mut chart)?;
+        if legend {
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperLeft)
+                .background_style(WHITE.mix(0.85))
+                .border_style(grid())
+                .label_font(("sans-serif", 11))
+                .draw()
+                .map_err(draw_err)?;
+        }
+        root.present().map_err(draw_err)?;
+    }
+    Ok(svg)
+}
+
 /// Draws a small chart's axes: ticks in [`tick`]'s form, a categorical x
 /// axis labelled by its categories at the whole numbers.
 fn small_mesh(
@@ -1847,27 +1895,21 @@ fn scatter_svg(
             None => (x, y),
         })
         .collect();
-    let (x0, x1) = x_range(categories, pts.iter().map(|p| p.0));
-    let (y0, y1) = padded(pts.iter().map(|p| p.1));
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (360, 300)).into_drawing_area();
-        root.fill(&WHITE).map_err(draw_err)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 14))
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(54)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(draw_err)?;
-        small_mesh(&mut chart, x_label, y_label, categories)?;
+    let axes = SmallAxes {
+        title,
+        x_label,
+        y_label,
+        categories,
+        x: x_range(categories, pts.iter().map(|p| p.0)),
+        y: padded(pts.iter().map(|p| p.1)),
+    };
+    small_chart(300, &axes, false, |chart| {
         let style = COLOURS[0].mix(0.35).filled();
         chart
             .draw_series(pts.iter().map(|&p| Circle::new(p, 2, style)))
             .map_err(draw_err)?;
-        root.present().map_err(draw_err)?;
-    }
-    Ok(svg)
+        Ok(())
+    })
 }
 
 /// The ranked index against N (log₂ axis) for the top six factors, each

@@ -18,8 +18,8 @@ use std::fmt::Write as _;
 use plotters::prelude::*;
 
 use super::{
-    COLOURS, Columns, Result, axis_label, draw_err, esc, figure, fmt, grid, padded, small_mesh,
-    varies, x_range,
+    COLOURS, Columns, Result, SmallAxes, axis_label, draw_err, esc, figure, fmt, padded,
+    small_chart, varies, x_range,
 };
 use crate::ranking::Ranking;
 use crate::sampling::dist::Distribution;
@@ -133,24 +133,20 @@ fn conditional_svg(
     probability: bool,
 ) -> Result<String> {
     let xs = series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
-    let (x0, x1) = x_range(categories, xs);
-    let (y0, y1) = if probability {
-        (0.0, 1.0)
-    } else {
-        padded(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)))
+    let axes = SmallAxes {
+        title,
+        x_label,
+        y_label,
+        categories,
+        x: x_range(categories, xs),
+        y: if probability {
+            (0.0, 1.0)
+        } else {
+            padded(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)))
+        },
     };
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (360, 280)).into_drawing_area();
-        root.fill(&WHITE).map_err(draw_err)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 14))
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(54)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(draw_err)?;
-        small_mesh(&mut chart, x_label, y_label, categories)?;
+    let legend = series.len() > 1 && categories.is_none();
+    small_chart(280, &axes, legend, |chart| {
         for (k, s) in series.iter().enumerate() {
             let colour = COLOURS[k % COLOURS.len()];
             let pts: Vec<(f64, f64)> = s
@@ -182,19 +178,8 @@ fn conditional_svg(
                 .draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))
                 .map_err(draw_err)?;
         }
-        if series.len() > 1 && categories.is_none() {
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .background_style(WHITE.mix(0.85))
-                .border_style(grid())
-                .label_font(("sans-serif", 11))
-                .draw()
-                .map_err(draw_err)?;
-        }
-        root.present().map_err(draw_err)?;
-    }
-    Ok(svg)
+        Ok(())
+    })
 }
 
 /// The factors in the order the ranking puts them for `output` (S1, rank 1

@@ -207,13 +207,14 @@ pub fn first_order(
     // for the bootstrap), in row order: a pass over memory in order
     // rather than a random access per draw, the rows a resample leaves
     // out (about 37 %) skipped.
-    let estimate = |weight: &dyn Fn(usize) -> u32| -> Vec<f64> {
+    // `times`: each row's draw count (None: every row once).
+    let estimate = |times: Option<&[u32]>| -> Vec<f64> {
         let mut count = vec![0.0; width];
         let mut sum = vec![0.0; width];
         let (mut total, mut total_sq) = (0.0, 0.0);
         // (With no factor there is nothing to estimate: no rows are visited.)
         for (r, (&v, row)) in yc.iter().zip(row_class.chunks_exact(k.max(1))).enumerate() {
-            let w = weight(r);
+            let w = times.map_or(1, |t| t[r]);
             if w == 0 {
                 continue;
             }
@@ -233,7 +234,7 @@ pub fn first_order(
             })
             .collect()
     };
-    let s1 = estimate(&|_| 1);
+    let s1 = estimate(None);
     let boot: Vec<Vec<f64>> = (0..opts.resamples)
         .into_par_iter()
         .map_init(
@@ -245,7 +246,7 @@ pub fn first_order(
                 for _ in 0..n {
                     times[rng.below(n)] += 1;
                 }
-                estimate(&|row| times[row])
+                estimate(Some(times))
             },
         )
         .collect();

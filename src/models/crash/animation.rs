@@ -14,7 +14,7 @@ use std::fmt::Write as _;
 
 use super::scene::{
     CASTOR_DRAWN_RADIUS_M, EventKind, Part, REAR_WHEEL_DRAWN_RADIUS_M, SCENE_POINTS, SCENE_RODS,
-    Scene, SceneFrame,
+    Scene, SceneFrame, point_index,
 };
 use crate::html::escape;
 
@@ -27,13 +27,6 @@ pub const MAX_FRAMES: usize = 20_000;
 /// carries no digits the eye cannot use.
 fn round4(v: f64) -> f64 {
     (v * 1e4).round() / 1e4
-}
-
-fn index(name: &str) -> usize {
-    SCENE_POINTS
-        .iter()
-        .position(|p| *p == name)
-        .expect("a scene point")
 }
 
 /// The drawing's bounds, m: every frame's points, the wheels' rims and the
@@ -69,7 +62,6 @@ fn bounds(scene: &Scene) -> (f64, f64, f64, f64) {
 fn part_style(part: Part) -> &'static str {
     match part {
         Part::Chair => "chair",
-        Part::Wheel => "wheel",
         Part::Occupant => "body",
     }
 }
@@ -80,7 +72,7 @@ fn part_style(part: Part) -> &'static str {
 fn pose_svg(scene: &Scene, f: &SceneFrame, out: &mut String) {
     let p = |i: usize| f.points[i];
     for (a, b, part, width) in SCENE_RODS {
-        let (a, b) = (p(index(a)), p(index(b)));
+        let (a, b) = (p(point_index(a)), p(point_index(b)));
         let _ = write!(
             out,
             r#"<line class="{}" x1="{:.4}" y1="{:.4}" x2="{:.4}" y2="{:.4}" stroke-width="{width}"/>"#,
@@ -95,14 +87,14 @@ fn pose_svg(scene: &Scene, f: &SceneFrame, out: &mut String) {
         ("rear_axle", REAR_WHEEL_DRAWN_RADIUS_M),
         ("castor_axle", CASTOR_DRAWN_RADIUS_M),
     ] {
-        let c = p(index(name));
+        let c = p(point_index(name));
         let _ = write!(
             out,
             r#"<circle class="wheel" cx="{:.4}" cy="{:.4}" r="{r}"/>"#,
             c[0], c[1]
         );
     }
-    let h = p(index("head"));
+    let h = p(point_index("head"));
     let _ = write!(
         out,
         r#"<circle class="head" cx="{:.4}" cy="{:.4}" r="{:.4}"/>"#,
@@ -148,10 +140,10 @@ fn scene_json(scene: &Scene) -> serde_json::Value {
         "points": SCENE_POINTS,
         "rods": SCENE_RODS
             .iter()
-            .map(|(a, b, part, _)| json!([index(a), index(b), part_style(*part)]))
+            .map(|(a, b, part, _)| json!([point_index(a), point_index(b), part_style(*part)]))
             .collect::<Vec<_>>(),
-        "wheels": [index("rear_axle"), index("castor_axle")],
-        "head": index("head"),
+        "wheels": [point_index("rear_axle"), point_index("castor_axle")],
+        "head": point_index("head"),
         "tethers": scene
             .tethers
             .iter()
@@ -210,7 +202,7 @@ pub fn animation_html(title: &str, scene: &Scene, summary: &[(String, String)]) 
     }
     // Paths of the head and knee over the whole run.
     for (name, class) in [("head", "path head-path"), ("knee", "path")] {
-        let i = index(name);
+        let i = point_index(name);
         let pts: Vec<String> = scene
             .frames
             .iter()

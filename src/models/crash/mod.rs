@@ -504,16 +504,19 @@ pub fn simulate_traced<T: Real>(
 
 /// One trace row ([`TRACE_COLUMNS`]) of the state after a step, measured
 /// from `origin`.
+/// `trig` is the state's [`Trig`], `head_g` its resultant head
+/// acceleration (g).
 fn trace_row<T: Real>(
     s: &Setup<T>,
     st: &CrashState<T>,
+    trig: &Trig<T>,
     rep: &StepReport<T>,
+    head_g: f64,
     tables: &Tables<T>,
     origin: &scene::TraceOrigin<T>,
 ) -> Vec<f64> {
-    let trig = Trig::of(st);
     let (o, angle0) = (&origin.points, &origin.angles);
-    let p = points(s, st, &trig);
+    let p = points(s, st, trig);
     let deg = 180.0 / std::f64::consts::PI;
     let dx = |a: V2<T>, b: V2<T>| (s.facing * (a.x - b.x)).f64();
     let dz = |a: V2<T>, b: V2<T>| (a.z - b.z).f64();
@@ -536,10 +539,7 @@ fn trace_row<T: Real>(
         dz(p.head, o.head),
         dx(p.knee, o.knee),
         dz(p.knee, o.knee),
-        head_acceleration(s, st, &trig, &TrackedReport::of(rep))
-            .norm()
-            .f64()
-            / G,
+        head_g,
         rep.seat_normal_n.f64(),
         rep.seat_friction_n.f64().abs(),
         rep.back_normal_n.f64(),
@@ -555,7 +555,7 @@ fn trace_row<T: Real>(
         rep.floor_n.iter().map(|v| v.f64()).sum(),
         dynamics::mechanical_energy(s, st, tables).f64(),
         rep.kinetic_j.f64(),
-        pelvis_behind_backrest(s, st, &trig).f64(),
+        pelvis_behind_backrest(s, st, trig).f64(),
         joints[0].f64() * deg,
         joints[1].f64() * deg,
         joints[2].f64() * deg,

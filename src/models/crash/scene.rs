@@ -48,29 +48,19 @@ pub const SCENE_POINTS: &[&str] = &[
     "shoulder_belt",
 ];
 
-fn point_index(name: &str) -> usize {
+/// The position of `name` in [`SCENE_POINTS`].
+pub fn point_index(name: &str) -> usize {
     SCENE_POINTS
         .iter()
         .position(|p| *p == name)
         .expect("a scene point")
 }
 
-/// What a drawn piece is part of (its style in the drawing).
+/// What a rod is part of (its style in the drawing).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Part {
     Chair,
-    Wheel,
     Occupant,
-}
-
-impl Part {
-    pub fn name(self) -> &'static str {
-        match self {
-            Part::Chair => "chair",
-            Part::Wheel => "wheel",
-            Part::Occupant => "occupant",
-        }
-    }
 }
 
 /// The figure's rods: from point, to point, part, drawn width (m; the
@@ -213,13 +203,27 @@ pub fn simulate_recorded<T: Real>(
     let mut step = 0usize;
     let outcome = run(params, tables, 1, &mut |s, st, rep| {
         let trig = Trig::of(st);
+        // Resultant head acceleration, g: the events, the trace and the
+        // frames all read it.
+        let head_g = head_acceleration(s, st, &trig, &TrackedReport::of(rep))
+            .norm()
+            .f64()
+            / G;
         let w = watch.get_or_insert_with(|| Watch::new(s, st, &trig));
-        w.update(s, st, &trig, rep);
+        w.update(s, st, &trig, rep, head_g);
         if every.trace_steps > 0 && step.is_multiple_of(every.trace_steps) {
-            trace.push(trace_row(s, st, rep, tables, &w.trace_origin));
+            trace.push(trace_row(
+                s,
+                st,
+                &trig,
+                rep,
+                head_g,
+                tables,
+                &w.trace_origin,
+            ));
         }
         if every.frame_steps > 0 && step.is_multiple_of(every.frame_steps) {
-            frames.push(frame(s, st, &trig, rep));
+            frames.push(frame(s, st, &trig, rep, head_g));
         }
         step += 1;
     });
@@ -279,7 +283,14 @@ impl<T: Real> Watch<T> {
         }
     }
 
-    fn update(&mut self, s: &Setup<T>, st: &CrashState<T>, trig: &Trig<T>, rep: &StepReport<T>) {
+    fn update(
+        &mut self,
+        s: &Setup<T>,
+        st: &CrashState<T>,
+        trig: &Trig<T>,
+        rep: &StepReport<T>,
+        head_g: f64,
+    ) {
         let t = st.time_s.f64();
         let o = &self.trace_origin;
         let p = points(s, st, trig);
@@ -300,12 +311,8 @@ impl<T: Real> Watch<T> {
                 self.past_tip = Some((t, "rearward, over the rear wheels"));
             }
         }
-        let head = head_acceleration(s, st, trig, &TrackedReport::of(rep))
-            .norm()
-            .f64()
-            / G;
-        if head > self.head_peak.1 {
-            self.head_peak = (t, head);
+        if head_g > self.head_peak.1 {
+            self.head_peak = (t, head_g);
         }
         if self.first_contact_obstacle.is_none() {
             let obstacle: f64 = rep.obstacle_n.iter().map(|f| f.f64()).sum();
@@ -390,6 +397,7 @@ fn frame<T: Real>(
     st: &CrashState<T>,
     trig: &Trig<T>,
     rep: &StepReport<T>,
+    head_g: f64,
 ) -> SceneFrame {
     let (pc, ps) = trig.chair;
     let chair = v2(st.chair_q[0], st.chair_q[1]);
@@ -434,10 +442,7 @@ fn frame<T: Real>(
         time_s: st.time_s.f64(),
         points: world.iter().map(|p| vehicle(s, *p)).collect(),
         pulse_g: rep.pulse_mps2.f64() / G,
-        head_accel_g: head_acceleration(s, st, trig, &TrackedReport::of(rep))
-            .norm()
-            .f64()
-            / G,
+        head_accel_g: head_g,
         obstacle_force_n: rep.obstacle_n.iter().map(|f| f.f64()).sum(),
         tension_n: [
             rep.lap_belt_n.f64(),
