@@ -422,17 +422,16 @@ fn box_depth(c: vec2<f32>, r: f32, b: ObstacleBox, slot: u32) -> BoxHit {
     let d = c - q;
     let dist = norm(d);
     let outside = dist > 1e-9;
-    let faces = array<f32, 4>(c.x - b.x0, b.x1 - c.x, c.y - b.z0, b.z1 - c.y);
-    let normals = array<vec2<f32>, 4>(
-        vec2<f32>(-1.0, 0.0),
-        vec2<f32>(1.0, 0.0),
-        vec2<f32>(0.0, -1.0),
-        vec2<f32>(0.0, 1.0),
-    );
+    // The face gaps by a running minimum and `box_gap`, not an array read
+    // at a runtime index (which a GPU keeps in memory); the same values
+    // and comparisons.
     var best = 0u;
+    var best_gap = box_gap(c, b, 0u);
     for (var i = 1u; i < 4u; i++) {
-        if faces[i] < faces[best] {
+        let gap = box_gap(c, b, i);
+        if gap < best_gap {
             best = i;
+            best_gap = gap;
         }
     }
     let prev = st.entered[slot];
@@ -444,14 +443,28 @@ fn box_depth(c: vec2<f32>, r: f32, b: ObstacleBox, slot: u32) -> BoxHit {
         entry = u32(prev - 1.0);
     }
     if outside {
-        if was_inside && faces[entry ^ 1u] < 0.0 && s.obstacle_on > 0.0 {
-            forces.overrun_m = max(forces.overrun_m, -faces[entry ^ 1u]);
+        let opposite = box_gap(c, b, entry ^ 1u);
+        if was_inside && opposite < 0.0 && s.obstacle_on > 0.0 {
+            forces.overrun_m = max(forces.overrun_m, -opposite);
         }
         st.entered[slot] = f32(best) + 1.0;
         return BoxHit(r - dist, d * (1.0 / dist));
     }
     st.entered[slot] = f32(entry) + 5.0;
-    return BoxHit(r + faces[entry], normals[entry]);
+    return BoxHit(r + box_gap(c, b, entry), box_normal(entry));
+}
+
+// How far `c` is inside the box's face k (0 x0, 1 x1, 2 z0, 3 z1).
+fn box_gap(c: vec2<f32>, b: ObstacleBox, k: u32) -> f32 {
+    let x = select(b.x1 - c.x, c.x - b.x0, k == 0u);
+    let z = select(b.z1 - c.y, c.y - b.z0, k == 2u);
+    return select(z, x, k < 2u);
+}
+
+// The outward normal of the box's face k.
+fn box_normal(k: u32) -> vec2<f32> {
+    let side = select(1.0, -1.0, (k & 1u) == 0u);
+    return select(vec2<f32>(0.0, side), vec2<f32>(side, 0.0), k < 2u);
 }
 
 // box_clear: whether a sphere is certainly clear of the box (squared
@@ -535,52 +548,82 @@ fn one_sided_stops(tau_in: f32, theta: f32, omega: f32, flex: f32, ext: f32, ks:
 // Always 6×6: the rigid occupant's 3×3 system is padded with an identity
 // block (and its right-hand side with zeros), which leaves its three
 // solutions bit-identical to the Rust twin's 3×3 solve.
+//
+// Column by column with a constant column, as the Rust twin is: once the
+// call is inlined every loop has a constant trip count and every index is
+// a constant, so the matrix lives in registers. The plain loop over a
+// runtime column kept it in memory, which a GPU (and lavapipe, lane by
+// lane) reads and writes slowly.
 fn cholesky_factor(m: ptr<function, array<array<f32, 6>, 6>>) {
-    for (var j = 0u; j < 6u; j++) {
-        var d = (*m)[j][j];
+    cholesky_column(m, 0u);
+    cholesky_column(m, 1u);
+    cholesky_column(m, 2u);
+    cholesky_column(m, 3u);
+    cholesky_column(m, 4u);
+    cholesky_column(m, 5u);
+}
+
+// Column j of cholesky_factor (a constant at every call).
+fn cholesky_column(m: ptr<function, array<array<f32, 6>, 6>>, j: u32) {
+    var d = (*m)[j][j];
+    for (var k = 0u; k < j; k++) {
+        d = d - (*m)[j][k] * (*m)[j][k];
+    }
+    d = sqrt(max(d, 1e-12));
+    let inv = 1.0 / d;
+    (*m)[j][j] = inv;
+    for (var i = j + 1u; i < 6u; i++) {
+        var sum = (*m)[i][j];
         for (var k = 0u; k < j; k++) {
-            d = d - (*m)[j][k] * (*m)[j][k];
+            sum = sum - (*m)[i][k] * (*m)[j][k];
         }
-        d = sqrt(max(d, 1e-12));
-        let inv = 1.0 / d;
-        (*m)[j][j] = inv;
-        for (var i = j + 1u; i < 6u; i++) {
-            var sum = (*m)[i][j];
-            for (var k = 0u; k < j; k++) {
-                sum = sum - (*m)[i][k] * (*m)[j][k];
-            }
-            (*m)[i][j] = sum * inv;
-        }
+        (*m)[i][j] = sum * inv;
     }
 }
 
 // cholesky_solve: solves L Lᵀ x = b in place for the factor of
-// cholesky_factor. L[1][0] = +0 (M[1][0] = 0: the translations are
-// decoupled), so its two terms are skipped where the other factor is
-// finite, as in the Rust twin. Each row ends with a multiply by the stored
-// 1/L[i][i].
+// cholesky_factor, forward for rows 0, 1, …, then back for rows 5, …, 0 (a
+// constant row at each call, as in cholesky_factor). L[1][0] = +0
+// (M[1][0] = 0: the translations are decoupled), so its two terms are
+// skipped where the other factor is finite, as in the Rust twin. Each row
+// ends with a multiply by the stored 1/L[i][i].
 fn cholesky_solve(m: ptr<function, array<array<f32, 6>, 6>>, b: ptr<function, array<f32, 6>>) {
-    for (var i = 0u; i < 6u; i++) {
-        var sum = (*b)[i];
-        for (var k = 0u; k < i; k++) {
-            if i == 1u && k == 0u && is_finite((*b)[0]) {
-                continue;
-            }
-            sum = sum - (*m)[i][k] * (*b)[k];
+    forward_row(m, b, 0u);
+    forward_row(m, b, 1u);
+    forward_row(m, b, 2u);
+    forward_row(m, b, 3u);
+    forward_row(m, b, 4u);
+    forward_row(m, b, 5u);
+    back_row(m, b, 5u);
+    back_row(m, b, 4u);
+    back_row(m, b, 3u);
+    back_row(m, b, 2u);
+    back_row(m, b, 1u);
+    back_row(m, b, 0u);
+}
+
+// Row i of the forward substitution L y = b.
+fn forward_row(m: ptr<function, array<array<f32, 6>, 6>>, b: ptr<function, array<f32, 6>>, i: u32) {
+    var sum = (*b)[i];
+    for (var k = 0u; k < i; k++) {
+        if i == 1u && k == 0u && is_finite((*b)[0]) {
+            continue;
         }
-        (*b)[i] = sum * (*m)[i][i];
+        sum = sum - (*m)[i][k] * (*b)[k];
     }
-    for (var ii = 0u; ii < 6u; ii++) {
-        let i = 5u - ii;
-        var sum = (*b)[i];
-        for (var k = i + 1u; k < 6u; k++) {
-            if i == 0u && k == 1u && is_finite((*b)[1]) {
-                continue;
-            }
-            sum = sum - (*m)[k][i] * (*b)[k];
+    (*b)[i] = sum * (*m)[i][i];
+}
+
+// Row i of the back substitution Lᵀ x = y.
+fn back_row(m: ptr<function, array<array<f32, 6>, 6>>, b: ptr<function, array<f32, 6>>, i: u32) {
+    var sum = (*b)[i];
+    for (var k = i + 1u; k < 6u; k++) {
+        if i == 0u && k == 1u && is_finite((*b)[1]) {
+            continue;
         }
-        (*b)[i] = sum * (*m)[i][i];
+        sum = sum - (*m)[k][i] * (*b)[k];
     }
+    (*b)[i] = sum * (*m)[i][i];
 }
 
 // segment_cgs, one segment at a time: the CG of segment `seg` as an
@@ -626,12 +669,29 @@ fn occupant_inertia(fr: OccFrame) -> array<array<f32, 6>, 6> {
         }
         m[seg + 2u][seg + 2u] = m[seg + 2u][seg + 2u] + s.seg_inertia[seg];
     }
-    for (var i = 0u; i < 6u; i++) {
-        for (var j = 0u; j < i; j++) {
-            m[i][j] = m[j][i];
-        }
-    }
+    mirror_row(&m, 1u);
+    mirror_row(&m, 2u);
+    mirror_row(&m, 3u);
+    mirror_row(&m, 4u);
+    mirror_row(&m, 5u);
     return m;
+}
+
+// Row i of the lower triangle from the upper (a constant row at each call,
+// as in cholesky_factor).
+fn mirror_row(m: ptr<function, array<array<f32, 6>, 6>>, i: u32) {
+    for (var j = 0u; j < i; j++) {
+        (*m)[i][j] = (*m)[j][i];
+    }
+}
+
+// Row i of the rigid fold Tᵀ M T: m's row i added into mr's row min(i, 2)
+// (a constant row at each call, as in cholesky_factor).
+fn fold_row(mr: ptr<function, array<array<f32, 6>, 6>>, m: ptr<function, array<array<f32, 6>, 6>>, i: u32) {
+    let r = min(i, 2u);
+    for (var j = 0u; j < 6u; j++) {
+        (*mr)[r][min(j, 2u)] = (*mr)[r][min(j, 2u)] + (*m)[i][j];
+    }
 }
 
 // occupant_loads: adds the velocity-product and body-load forces (load per
@@ -715,11 +775,12 @@ fn accelerations_at(trig: Trig) -> StepReport {
     if s.rigid {
         // Fold the four angles into one (Tᵀ M T), padded to 6×6.
         var mr: array<array<f32, 6>, 6>;
-        for (var i = 0u; i < 6u; i++) {
-            for (var j = 0u; j < 6u; j++) {
-                mr[min(i, 2u)][min(j, 2u)] = mr[min(i, 2u)][min(j, 2u)] + m[i][j];
-            }
-        }
+        fold_row(&mr, &m, 0u);
+        fold_row(&mr, &m, 1u);
+        fold_row(&mr, &m, 2u);
+        fold_row(&mr, &m, 3u);
+        fold_row(&mr, &m, 4u);
+        fold_row(&mr, &m, 5u);
         mr[3][3] = 1.0;
         mr[4][4] = 1.0;
         mr[5][5] = 1.0;
@@ -742,13 +803,8 @@ fn accelerations_at(trig: Trig) -> StepReport {
     chair_floor(chair, s.back_top, s.floor_law, C_BACK_TOP_FLOOR);
 
     // Tie-down straps and chair body load.
-    let tethers = array<Tether, 2>(s.tiedown_rear, s.tiedown_front);
-    for (var k = 0u; k < 2u; k++) {
-        let tether = tethers[k];
-        let cp = chair_point(chair, tether.point);
-        let tf = tether_force(tether, cp.p, cp.v);
-        on_chair(cp.w, tf.xy);
-    }
+    tiedown(chair, s.tiedown_rear);
+    tiedown(chair, s.tiedown_front);
     forces.chair[0] = forces.chair[0] + s.chair_mass * b.x;
     forces.chair[1] = forces.chair[1] + s.chair_mass * b.y;
 
@@ -782,13 +838,12 @@ fn accelerations_at(trig: Trig) -> StepReport {
         C_SEAT_THIGH,
     );
     rep.ischial_along_seat = h1.along;
-    let back_r = array<vec2<f32>, 3>(s.pelvis_back, s.lumbar, s.upper_back);
-    let back_seg = array<u32, 3>(PELVIS, TORSO, TORSO);
-    let back_slot = array<u32, 3>(C_BACK_PELVIS, C_BACK_LUMBAR, C_BACK_UPPER);
-    for (var k = 0u; k < 3u; k++) {
-        let pt = point(fr, back_seg[k], back_r[k]);
-        chair_surface_contact(chair, s.back, pt, s.back_law, SHELL_STIFFNESS, 1.0, back_slot[k]);
-    }
+    let back_pelvis = point(fr, PELVIS, s.pelvis_back);
+    chair_surface_contact(chair, s.back, back_pelvis, s.back_law, SHELL_STIFFNESS, 1.0, C_BACK_PELVIS);
+    let back_lumbar = point(fr, TORSO, s.lumbar);
+    chair_surface_contact(chair, s.back, back_lumbar, s.back_law, SHELL_STIFFNESS, 1.0, C_BACK_LUMBAR);
+    let back_upper = point(fr, TORSO, s.upper_back);
+    chair_surface_contact(chair, s.back, back_upper, s.back_law, SHELL_STIFFNESS, 1.0, C_BACK_UPPER);
     let heel = point(fr, SHANK, s.heel);
     let ball = point(fr, SHANK, s.ball);
     chair_surface_contact(chair, s.plate, heel, s.foot_law, 0.0, s.feet_on, C_PLATE_HEEL);
@@ -823,28 +878,11 @@ fn accelerations_at(trig: Trig) -> StepReport {
     let abdomen = point(fr, TORSO, s.abdomen);
     let knee = point(fr, SHANK, vec2<f32>(0.0, 0.0));
     let toe = point(fr, SHANK, s.toe);
-    let occ_parts = array<OccPoint, 5>(head, chest, abdomen, knee, toe);
-    let occ_radii = array<f32, 5>(s.radius_head, s.radius_chest, s.radius_chest, s.radius_knee, s.radius_toe);
-    for (var i = 0u; i < 5u; i++) {
-        let pt = occ_parts[i];
-        rep.obstacle_part[i] = obstacle_sphere_code(i);
-        if box_clear(pt.p, occ_radii[i], s.obstacle) {
-            st.slip[C_OBSTACLE + i] = 0.0;
-            st.entered[C_OBSTACLE + i] = 0.0;
-            rep.obstacle_n[i] = 0.0;
-            rep.obstacle_speed[i] = 0.0;
-            continue;
-        }
-        let hit = box_depth(pt.p, occ_radii[i], s.obstacle, C_OBSTACLE + i);
-        let depth = select(-1.0, hit.depth, s.obstacle_on > 0.0);
-        let n = hit.normal;
-        let t = perp(n);
-        let rate = -dot2(pt.v, n);
-        let nf = obstacle_contact(depth, rate, dot2(pt.v, t), s.obstacle_law, C_OBSTACLE + i);
-        on_occ(pt, n * nf.x + t * nf.y);
-        rep.obstacle_n[i] = nf.x;
-        rep.obstacle_speed[i] = rate;
-    }
+    obstacle_sphere(head, s.radius_head, 0u, &rep);
+    obstacle_sphere(chest, s.radius_chest, 1u, &rep);
+    obstacle_sphere(abdomen, s.radius_chest, 2u, &rep);
+    obstacle_sphere(knee, s.radius_knee, 3u, &rep);
+    obstacle_sphere(toe, s.radius_toe, 4u, &rep);
     {
         let e = chair_point(chair, s.plate_edge);
         let i = N_OBSTACLE_SPHERES - 1u;
@@ -867,35 +905,8 @@ fn accelerations_at(trig: Trig) -> StepReport {
         }
     }
     // The box's near-face edges against the front of the torso.
-    let corners = array<vec2<f32>, 2>(
-        vec2<f32>(s.obstacle.x0, s.obstacle.z0),
-        vec2<f32>(s.obstacle.x0, s.obstacle.z1),
-    );
-    for (var j = 0u; j < N_OBSTACLE_EDGES; j++) {
-        let face = s.torso_front;
-        let i = N_OBSTACLE_SPHERES + j;
-        let probe = face_probe(fr, TORSO, face, corners[j], s.obstacle_on);
-        let rate = dot2(probe.point.v, probe.normal);
-        // From the face's front only, and no deeper than the obstacle law
-        // can reach: past that the corner is beyond the body (Rust twin).
-        let depth = entered_depth(
-            probe.depth,
-            rate,
-            MAX_EDGE_DEFLECTION_M,
-            C_OBSTACLE_EDGES + j,
-        );
-        let nf = obstacle_contact(
-            depth,
-            rate,
-            -dot2(probe.point.v, probe.tangent),
-            s.obstacle_law,
-            C_OBSTACLE_EDGES + j,
-        );
-        on_occ(probe.point, -(probe.normal * nf.x + probe.tangent * nf.y));
-        rep.obstacle_n[i] = nf.x;
-        rep.obstacle_speed[i] = rate;
-        rep.obstacle_part[i] = select(2u, 3u, probe.along < 0.5 * face.length);
-    }
+    obstacle_edge(fr, vec2<f32>(s.obstacle.x0, s.obstacle.z0), 0u, &rep);
+    obstacle_edge(fr, vec2<f32>(s.obstacle.x0, s.obstacle.z1), 1u, &rep);
 
     // --- The chest on the thighs: a force pair between two occupant
     // segments, frictionless (no element state of its own).
@@ -912,18 +923,11 @@ fn accelerations_at(trig: Trig) -> StepReport {
 
     // --- Body parts on the floor (after ejection or tip-over). ---
     let buttock = point(fr, PELVIS, s.ischial + vec2<f32>(0.0, 1.0) * s.radius_buttock);
-    let floor_parts = array<OccPoint, 5>(head, chest, knee, toe, buttock);
-    let floor_radii = array<f32, 5>(s.radius_head, s.radius_chest, s.radius_knee, s.radius_toe, s.radius_buttock);
-    for (var i = 0u; i < N_FLOOR_PARTS; i++) {
-        let pt = floor_parts[i];
-        let rate = -pt.v.y;
-        let depth = floor_radii[i] - pt.p.y;
-        forces.overrun_m = max(forces.overrun_m, depth - MAX_PENETRATION_M);
-        let nf = contact_force(depth, rate, pt.v.x, s.floor_law, 1e3, 0.0, C_FLOOR + i);
-        on_occ(pt, vec2<f32>(0.0, 1.0) * nf.x + vec2<f32>(1.0, 0.0) * nf.y);
-        rep.floor_n[i] = nf.x;
-        rep.floor_speed[i] = rate;
-    }
+    floor_part(head, s.radius_head, 0u, &rep);
+    floor_part(chest, s.radius_chest, 1u, &rep);
+    floor_part(knee, s.radius_knee, 2u, &rep);
+    floor_part(toe, s.radius_toe, 3u, &rep);
+    floor_part(buttock, s.radius_buttock, 4u, &rep);
 
     // --- Joints. ---
     let q = st.occ_q;
@@ -995,6 +999,79 @@ fn accelerations_at(trig: Trig) -> StepReport {
     );
     rep.overrun_m = forces.overrun_m;
     return rep;
+}
+
+// The parts of accelerations_at that the Rust twin runs in loops over
+// body parts, one call per part with a constant index: a loop over a
+// runtime index kept the contact state `st.slip`, `st.entered` and the
+// report in memory, which a GPU (and lavapipe, lane by lane) reads and
+// writes slowly. The arithmetic and its order are the loops'.
+
+// A tie-down strap on the chair.
+fn tiedown(chair: ChairFrame, tether: Tether) {
+    let cp = chair_point(chair, tether.point);
+    let tf = tether_force(tether, cp.p, cp.v);
+    on_chair(cp.w, tf.xy);
+}
+
+// Obstacle sphere i of the occupant (head, chest, abdomen, knee, toe).
+fn obstacle_sphere(pt: OccPoint, radius: f32, i: u32, rep: ptr<function, StepReport>) {
+    (*rep).obstacle_part[i] = obstacle_sphere_code(i);
+    if box_clear(pt.p, radius, s.obstacle) {
+        st.slip[C_OBSTACLE + i] = 0.0;
+        st.entered[C_OBSTACLE + i] = 0.0;
+        (*rep).obstacle_n[i] = 0.0;
+        (*rep).obstacle_speed[i] = 0.0;
+        return;
+    }
+    let hit = box_depth(pt.p, radius, s.obstacle, C_OBSTACLE + i);
+    let depth = select(-1.0, hit.depth, s.obstacle_on > 0.0);
+    let n = hit.normal;
+    let t = perp(n);
+    let rate = -dot2(pt.v, n);
+    let nf = obstacle_contact(depth, rate, dot2(pt.v, t), s.obstacle_law, C_OBSTACLE + i);
+    on_occ(pt, n * nf.x + t * nf.y);
+    (*rep).obstacle_n[i] = nf.x;
+    (*rep).obstacle_speed[i] = rate;
+}
+
+// Near-face edge j of the box (its corner `corner`) against the front of
+// the torso.
+fn obstacle_edge(fr: OccFrame, corner: vec2<f32>, j: u32, rep: ptr<function, StepReport>) {
+    let face = s.torso_front;
+    let i = N_OBSTACLE_SPHERES + j;
+    let probe = face_probe(fr, TORSO, face, corner, s.obstacle_on);
+    let rate = dot2(probe.point.v, probe.normal);
+    // From the face's front only, and no deeper than the obstacle law
+    // can reach: past that the corner is beyond the body (Rust twin).
+    let depth = entered_depth(
+        probe.depth,
+        rate,
+        MAX_EDGE_DEFLECTION_M,
+        C_OBSTACLE_EDGES + j,
+    );
+    let nf = obstacle_contact(
+        depth,
+        rate,
+        -dot2(probe.point.v, probe.tangent),
+        s.obstacle_law,
+        C_OBSTACLE_EDGES + j,
+    );
+    on_occ(probe.point, -(probe.normal * nf.x + probe.tangent * nf.y));
+    (*rep).obstacle_n[i] = nf.x;
+    (*rep).obstacle_speed[i] = rate;
+    (*rep).obstacle_part[i] = select(2u, 3u, probe.along < 0.5 * face.length);
+}
+
+// Floor part i of the occupant (head, chest, knee, toe, buttock).
+fn floor_part(pt: OccPoint, radius: f32, i: u32, rep: ptr<function, StepReport>) {
+    let rate = -pt.v.y;
+    let depth = radius - pt.p.y;
+    forces.overrun_m = max(forces.overrun_m, depth - MAX_PENETRATION_M);
+    let nf = contact_force(depth, rate, pt.v.x, s.floor_law, 1e3, 0.0, C_FLOOR + i);
+    on_occ(pt, vec2<f32>(0.0, 1.0) * nf.x + vec2<f32>(1.0, 0.0) * nf.y);
+    (*rep).floor_n[i] = nf.x;
+    (*rep).floor_speed[i] = rate;
 }
 
 // Advances `st` by one step (semi-implicit Euler; velocity decay while
