@@ -1,6 +1,6 @@
 // Twin of src/models/ride/dynamics.rs: the forces, the semi-implicit Euler step
 // and the in-step weighting, on the invocation's private state `st` and
-// its set-up setups[si]. Not mirrored: mechanical_energy (tests and traces
+// its set-up rs. Not mirrored: mechanical_energy (tests and traces
 // only).
 
 // The integrated state of one scenario. Host-shared through RideProgress
@@ -32,7 +32,7 @@ struct RideReport {
 // at zero.
 fn initial_state() -> RideState {
     var st0: RideState;
-    st0.q = setups[si].q0;
+    st0.q = rs.q0;
     return st0;
 }
 
@@ -46,23 +46,32 @@ fn dot(a: Row, b: Row) -> f32 {
 
 // time_of: step i's time, i · dt (not a running sum).
 fn time_of(i: u32) -> f32 {
-    return f32(i) * setups[si].dt;
+    return f32(i) * rs.dt;
 }
 
 // forces: the generalised force and the contact report at the state st,
 // step i.
 fn forces(i: u32, rep: ptr<function, RideReport>) -> Row {
-    let s = &setups[si];
+    let s = &rs;
     let q = st.q;
     let v = st.v;
     var f = s.q_const;
-    for (var r = 0u; r < N_DOF; r++) {
-        var kq = 0.0;
-        for (var c = 0u; c < N_DOF; c++) {
-            kq = kq + s.kg[r][c] * q[c];
-        }
-        f[r] = f[r] - kq - s.k_diag[r] * q[r] - s.c_diag[r] * v[r];
-    }
+    // Row by row with a constant row (see wheel_contact).
+    stiffness_row(0u, q, v, &f);
+    stiffness_row(1u, q, v, &f);
+    stiffness_row(2u, q, v, &f);
+    stiffness_row(3u, q, v, &f);
+    stiffness_row(4u, q, v, &f);
+    stiffness_row(5u, q, v, &f);
+    stiffness_row(6u, q, v, &f);
+    stiffness_row(7u, q, v, &f);
+    stiffness_row(8u, q, v, &f);
+    stiffness_row(9u, q, v, &f);
+    stiffness_row(10u, q, v, &f);
+    stiffness_row(11u, q, v, &f);
+    stiffness_row(12u, q, v, &f);
+    stiffness_row(13u, q, v, &f);
+    stiffness_row(14u, q, v, &f);
     let compression = -q[Q_PELVIS];
     var cushion = 0.0;
     if compression > 0.0 {
@@ -72,31 +81,10 @@ fn forces(i: u32, rep: ptr<function, RideReport>) -> Row {
     (*rep).cushion_n = cushion;
 
     let travel = s.speed * time_of(i);
-    for (var w = 0u; w < N_WHEELS; w++) {
-        let wh = &s.wheels[w];
-        let xw = wh.x0 + travel + dot(wh.jx, q);
-        let xdot = s.speed + dot(wh.jx, v);
-        let zw = wh.radius + dot(wh.jz, q);
-        let zdot = dot(wh.jz, v);
-        let g = ground(w, xw);
-        let e = g.height;
-        let de = g.slope;
-        let defl = e - zw;
-        // Radial tyre: deflection and rate along the contact normal.
-        let cos_a = 1.0 / sqrt(1.0 + de * de);
-        var load = 0.0;
-        if defl > 0.0 {
-            load = max((wh.stiffness * defl + wh.damping * (de * xdot - zdot)) * cos_a, 0.0);
-        }
-        let lc = load * cos_a;
-        for (var k = 0u; k < N_DOF; k++) {
-            f[k] = f[k] + lc * (wh.jz[k] - de * wh.jx[k]);
-        }
-        (*rep).wheel_x[w] = xw;
-        (*rep).envelope[w] = e;
-        (*rep).deflection[w] = defl;
-        (*rep).load[w] = load;
-    }
+    wheel_contact(0u, travel, q, v, &f, rep);
+    wheel_contact(1u, travel, q, v, &f, rep);
+    wheel_contact(2u, travel, q, v, &f, rep);
+    wheel_contact(3u, travel, q, v, &f, rep);
     // The suspensions' end stops (zero without suspension).
     for (var w = 0u; w < N_WHEELS; w++) {
         let wh = &s.wheels[w];
@@ -115,20 +103,70 @@ fn forces(i: u32, rep: ptr<function, RideReport>) -> Row {
     return f;
 }
 
+// Row r of the spring and damper forces: f[r] −= (K q)[r] + k_r q_r +
+// c_r v_r, the sum (K q)[r] in the plain loop's order.
+fn stiffness_row(r: u32, q: Row, v: Row, f: ptr<function, Row>) {
+    let s = &rs;
+    let kq = dot(s.kg[r], q);
+    (*f)[r] = (*f)[r] - kq - s.k_diag[r] * q[r] - s.c_diag[r] * v[r];
+}
+
+// Wheel w's tyre on the ground, into the generalised force `f` and the
+// report: the body of the Rust twin's loop over the wheels, one call per
+// wheel with a constant index (a loop over a runtime index, which the
+// profile search inside keeps rolled, kept the set-up, the force and the
+// report in memory, read lane by lane on lavapipe).
+fn wheel_contact(w: u32, travel: f32, q: Row, v: Row, f: ptr<function, Row>, rep: ptr<function, RideReport>) {
+    let s = &rs;
+    let wh = &s.wheels[w];
+    let xw = wh.x0 + travel + dot(wh.jx, q);
+    let xdot = s.speed + dot(wh.jx, v);
+    let zw = wh.radius + dot(wh.jz, q);
+    let zdot = dot(wh.jz, v);
+    let g = ground(w, xw);
+    let e = g.height;
+    let de = g.slope;
+    let defl = e - zw;
+    // Radial tyre: deflection and rate along the contact normal.
+    let cos_a = 1.0 / sqrt(1.0 + de * de);
+    var load = 0.0;
+    if defl > 0.0 {
+        load = max((wh.stiffness * defl + wh.damping * (de * xdot - zdot)) * cos_a, 0.0);
+    }
+    let lc = load * cos_a;
+    for (var k = 0u; k < N_DOF; k++) {
+        (*f)[k] = (*f)[k] + lc * (wh.jz[k] - de * wh.jx[k]);
+    }
+    (*rep).wheel_x[w] = xw;
+    (*rep).envelope[w] = e;
+    (*rep).deflection[w] = defl;
+    (*rep).load[w] = load;
+}
+
 // step: advances st by one step from step index i; returns the report
 // (accelerations and signals at the step's start).
 fn step(i: u32) -> RideReport {
-    let s = &setups[si];
+    let s = &rs;
     var rep: RideReport;
     let f = forces(i, &rep);
+    // M⁻¹ f row by row with a constant row (see wheel_contact); each row
+    // the plain loop's sum, a + m[r][c] f[c] from c = 0.
     var acc: Row;
-    for (var r = 0u; r < N_DOF; r++) {
-        var a = 0.0;
-        for (var c = 0u; c < N_DOF; c++) {
-            a = a + s.mass_inv[r][c] * f[c];
-        }
-        acc[r] = a;
-    }
+    acc[0u] = dot(s.mass_inv[0u], f);
+    acc[1u] = dot(s.mass_inv[1u], f);
+    acc[2u] = dot(s.mass_inv[2u], f);
+    acc[3u] = dot(s.mass_inv[3u], f);
+    acc[4u] = dot(s.mass_inv[4u], f);
+    acc[5u] = dot(s.mass_inv[5u], f);
+    acc[6u] = dot(s.mass_inv[6u], f);
+    acc[7u] = dot(s.mass_inv[7u], f);
+    acc[8u] = dot(s.mass_inv[8u], f);
+    acc[9u] = dot(s.mass_inv[9u], f);
+    acc[10u] = dot(s.mass_inv[10u], f);
+    acc[11u] = dot(s.mass_inv[11u], f);
+    acc[12u] = dot(s.mass_inv[12u], f);
+    acc[13u] = dot(s.mass_inv[13u], f);
+    acc[14u] = dot(s.mass_inv[14u], f);
     rep.acc = acc;
 
     // Chest and head signals at this instant.
@@ -166,7 +204,7 @@ fn step(i: u32) -> RideReport {
 // `decimation` steps the block mean is one filter sample, weighted and
 // squared into the running sums.
 fn weigh(rep: RideReport, i: u32) {
-    let s = &setups[si];
+    let s = &rs;
     for (var c = 0u; c < N_CHANNELS; c++) {
         st.block[c] = st.block[c] + rep.signals[c];
     }

@@ -13,7 +13,7 @@ struct StreamingWeighting {
 // StreamingWeighting::push: weights one sample `x` of channel `c` (the
 // set-up's filters[c]), advancing the state st.filter_state[c].
 fn push(c: u32, x: f32) -> f32 {
-    let f = &setups[si].filters[c];
+    let f = &rs.filters[c];
     var u = x;
     for (var k = 0u; k < MAX_SECTIONS; k++) {
         let b = f.b[k];

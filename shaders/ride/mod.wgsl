@@ -50,10 +50,14 @@ alias Outcome = RideOutcome;
 @group(0) @binding(5) var<storage, read> setups: array<RideSetup>;
 @group(0) @binding(6) var<storage, read> limits: array<Limits>;
 
-// Per-invocation model state: the scenario's index (its set-up is
-// setups[si], read in place), the Rust twin's `st` and tracker, and whether
-// the run has ended; its position `k` and `status` are the protocol's.
+// Per-invocation model state: the scenario's index `si` and its set-up
+// `rs` (setups[si], copied once per dispatch: a GPU reads a private copy
+// far faster than the storage buffer, from which each invocation reads
+// its own 1.8 kB record — and lavapipe reads it lane by lane, a bounds
+// check each), the Rust twin's `st` and tracker, and whether the run has
+// ended; its position `k` and `status` are the protocol's.
 var<private> si: u32;
+var<private> rs: RideSetup;
 var<private> st: RideState;
 var<private> tracker: Tracker;
 var<private> finished: bool;
@@ -117,7 +121,7 @@ fn state_status() -> u32 {
 fn begin_run() {
     st = initial_state();
     tracker = tracker_new();
-    let invalid = setups[si].invalid;
+    let invalid = rs.invalid;
     if invalid != STATUS_OK {
         status = invalid;
     } else {
@@ -145,7 +149,7 @@ fn run_setup(end: u32) {
             }
         }
     }
-    if k == setups[si].steps {
+    if k == rs.steps {
         status = max(status, state_status());
         finished = true;
     }
@@ -154,7 +158,7 @@ fn run_setup(end: u32) {
 // finish: the outcome from the final state, the tracker and the limits.
 // The Rust twin reduces in f64 (the f32 sums cast up); this reduces in f32.
 fn finish(steps_done: u32, status: u32) -> RideOutcome {
-    let s = &setups[si];
+    let s = &rs;
     let lim = limits[si];
     let samples = f32(max(steps_done / s.decimation, 1u));
     var aw: Channels;
@@ -206,10 +210,11 @@ fn finish(steps_done: u32, status: u32) -> RideOutcome {
 
 fn begin_scenario(i: u32) {
     si = i;
+    rs = setups[i];
 }
 
 fn run_length() -> u32 {
-    return setups[si].steps;
+    return rs.steps;
 }
 
 fn start_run() {

@@ -32,9 +32,9 @@ fn xs(l: Line, i: u32) -> f32 {
         return tables[l.x_at + i];
     }
     if l.source == LINE_LEFT {
-        return setups[si].left.x[i];
+        return rs.left.x[i];
     }
-    return setups[si].right.x[i];
+    return rs.right.x[i];
 }
 
 fn zs(l: Line, i: u32) -> f32 {
@@ -42,9 +42,9 @@ fn zs(l: Line, i: u32) -> f32 {
         return tables[l.z_at + i];
     }
     if l.source == LINE_LEFT {
-        return setups[si].left.z[i];
+        return rs.left.z[i];
     }
-    return setups[si].right.z[i];
+    return rs.right.z[i];
 }
 
 // The centre height E and its slope dE/dx_c (Rust's `(T, T)`).

@@ -109,14 +109,14 @@ fn tandem(line: Line, x: f32, r: f32, half: f32) -> Envelope {
 // RideSetup::ground: the effective road of wheel `w` with its centre over
 // road position `x`.
 fn ground(w: u32, x: f32) -> Envelope {
-    let wh = &setups[si].wheels[w];
+    let wh = &rs.wheels[w];
     return tandem(track(wh.track), x, wh.radius, wh.half_contact);
 }
 
 // RideSetup::track: the polyline of `track`, the set-up's built-in one or
 // the study table's.
 fn track(t: u32) -> Line {
-    let s = &setups[si];
+    let s = &rs;
     if s.from_file == 0u {
         if t == TRACK_LEFT {
             return Line(LINE_LEFT, s.left.len, 0u, 0u);
