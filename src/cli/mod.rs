@@ -484,17 +484,12 @@ fn write_run_summary(
     };
     writeln!(
         w,
-        "{}: {what} in {:.2} s ({:.0} scenarios/s, {:.3e} steps/s), {} {} {}",
+        "{}: {what} in {:.2} s ({:.0} scenarios/s, {:.3e} steps/s), {}",
         study.name,
         r.wall_s,
         ran as f64 / r.wall_s.max(1e-12),
         r.scenario_steps as f64 / r.wall_s.max(1e-12),
-        r.backend,
-        opts.precision.name(),
-        match &r.adapter {
-            Some(a) => format!("on {a}"),
-            None => format!("on {} threads", r.threads),
-        }
+        engine_phrase(r, opts.precision),
     )?;
     if let Some(note) = &r.backend_note {
         writeln!(w, "  backend: {note}")?;
@@ -580,6 +575,20 @@ fn write_run_summary(
             None => String::new(),
         }
     )
+}
+
+/// The engine that ran a study, for the summaries on stderr: "gpu f32 on
+/// <adapter>" or "cpu f64 on 2 threads".
+fn engine_phrase(r: &run::RunResult, precision: Precision) -> String {
+    match &r.adapter {
+        Some(a) => format!("{} {} on {a}", r.backend, precision.name()),
+        None => format!(
+            "{} {} on {} threads",
+            r.backend,
+            precision.name(),
+            r.threads
+        ),
+    }
 }
 
 /// The run's status counts (those above zero), one line.

@@ -122,14 +122,13 @@ fn write_run_summary(
     };
     writeln!(
         w,
-        "{}: {} {} scenarios ({layout}) in {:.2} s ({:.0} scenarios/s), cpu {} on {} threads; {:.2} s in all",
+        "{}: {} {} scenarios ({layout}) in {:.2} s ({:.0} scenarios/s), {}; {:.2} s in all",
         study.name,
         r.scenarios,
         d.sampler,
         r.wall_s,
         r.scenarios as f64 / r.wall_s.max(1e-12),
-        opts.precision.name(),
-        r.threads,
+        super::engine_phrase(&r.run, opts.precision),
         r.total_s
     )?;
     if let Some(at) = r.run.resumed_at {

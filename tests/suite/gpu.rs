@@ -838,6 +838,58 @@ fn the_cli_runs_a_study_on_the_gpu_and_records_the_adapter() {
     });
 }
 
+/// The summary line on stderr names the engine that ran the study, for a
+/// ranking study as for a plain one (a ranking run on the GPU once said
+/// "cpu f32 on 2 threads").
+#[test]
+fn the_run_summary_names_the_gpu_that_ran_it() {
+    let Some((gpu, _, _)) = device() else {
+        return;
+    };
+    let sb = Sandbox::new();
+    let ranking = sb.write(
+        "rk.toml",
+        r#"
+[study]
+sampler = "saltelli"
+samples = 2
+replicates = 2
+seed = 5
+rank_outputs = ["head_excursion_m"]
+[fixed]
+pulse_duration_ms = 60
+sim_duration_ms = 80
+settle_ms = 10
+[vary]
+pulse_peak_g = { dist = "uniform", min = 3, max = 9 }
+mu_seat = { dist = "uniform", min = 0.3, max = 0.6 }
+"#,
+    );
+    let plain = sb.write(
+        "plain.toml",
+        "[study]\nsamples = 4\n[fixed]\npulse_duration_ms = 60\nsim_duration_ms = 80\nsettle_ms = 10\n",
+    );
+    let expected = format!("gpu f32 on {}", gpu.info.name);
+    for (study, out) in [(&ranking, "rk"), (&plain, "plain")] {
+        let output = sb
+            .command()
+            .arg("run")
+            .arg(study)
+            .args(["--backend", "gpu", "--precision", "f32", "--out"])
+            .arg(sb.path(out))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(output.status.success(), "{stderr}");
+        let summary = stderr
+            .lines()
+            .find(|l| l.contains(" in ") && l.contains("scenarios/s"));
+        let summary = summary.unwrap_or_else(|| panic!("no summary line:\n{stderr}"));
+        assert!(summary.contains(&expected), "{summary}");
+        assert!(!summary.contains("cpu"), "{summary}");
+    }
+}
+
 #[test]
 fn under_auto_a_lost_device_hands_the_run_to_the_cpu() {
     use chairsim::run::{Backend, Engine, Precision, RunOptions, run_study_on};
