@@ -51,11 +51,11 @@ alias Outcome = RideOutcome;
 @group(0) @binding(6) var<storage, read> limits: array<Limits>;
 
 // Per-invocation model state: the scenario's index `si` and its set-up
-// `rs` (setups[si], copied once per dispatch: a GPU reads a private copy
-// far faster than the storage buffer, from which each invocation reads
-// its own 1.8 kB record — and lavapipe reads it lane by lane, a bounds
-// check each), the Rust twin's `st` and tracker, and whether the run has
-// ended; its position `k` and `status` are the protocol's.
+// `rs` (setups[si], copied once per dispatch: each invocation reads its
+// own 4.3 kB record, which lavapipe loads lane by lane behind a bounds
+// check, and reading it from the buffer at every step was most of the
+// kernel's time), the Rust twin's `st` and tracker, and whether the run
+// has ended; its position `k` and `status` are the protocol's.
 var<private> si: u32;
 var<private> rs: RideSetup;
 var<private> st: RideState;
