@@ -46,6 +46,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+use crate::design::GivenDesign;
 use crate::error::{Error, Result, did_you_mean};
 use crate::models::{Crash, Model, ModelTables, Ride, StudyView};
 use crate::registry::{Kind, OutputKind, OutputSpec, ParamSpec};
@@ -133,6 +134,9 @@ pub struct Varied {
     pub clamp: Option<f64>,
     /// The distribution as written, for summary.json.
     written: serde_json::Value,
+    /// Set by a design the user brings ([`Study::with_design`]): the
+    /// "coordinate" is the value itself, checked when the design was read.
+    given: bool,
 }
 
 impl Varied {
@@ -149,6 +153,9 @@ impl Varied {
 
     /// [`Varied::value`], and whether it was clamped into the valid range.
     pub fn sample(&self, u: f64) -> (f64, bool) {
+        if self.given {
+            return (u, false);
+        }
         let q = self.dist.quantile(u);
         match &self.codes {
             Some(codes) => (codes[(q.max(0.0) as usize).min(codes.len() - 1)], false),
@@ -164,6 +171,12 @@ impl Varied {
     /// The distribution as written in the study file (JSON).
     pub fn written(&self) -> &serde_json::Value {
         &self.written
+    }
+
+    /// Whether the values come from a design the user brought
+    /// ([`Study::with_design`]), not from [`Varied::dist`].
+    pub fn is_given(&self) -> bool {
+        self.given
     }
 }
 
@@ -241,6 +254,9 @@ pub struct Study {
     /// distributions, settings that are not used), each a line starting
     /// with the source; `run` and `simulate` print them as `warning: ...`.
     pub warnings: Vec<String>,
+    /// The design the user brought, if any ([`Study::with_design`]): its
+    /// rows are the scenarios, its columns the varied parameters.
+    pub given: Option<std::sync::Arc<GivenDesign>>,
 }
 
 /// The largest probability of a distribution's values lying outside its
@@ -283,7 +299,86 @@ impl Study {
             profile_file: None,
             source: "defaults".to_string(),
             warnings: Vec::new(),
+            given: None,
         }
+    }
+
+    /// The study that evaluates `design`: one scenario per row, in row
+    /// order, each the study's base (defaults, `[fixed]`) with the row's
+    /// values; the design's columns are the varied parameters. Only for a
+    /// Monte Carlo study (a ranking design makes its own rows), and every
+    /// parameter the study varies must be a column (else it would
+    /// silently stay at its base value).
+    pub fn with_design(&self, design: GivenDesign) -> Result<Study> {
+        let err = |m: String| Error::input(&design.file, "design", m);
+        if self.is_ranking() {
+            return Err(err(format!(
+                "{} is a {} study, which makes its own rows; a design runs with a Monte Carlo study (or none of [vary])",
+                self.source,
+                self.sampler_name()
+            )));
+        }
+        if let Some(v) = self
+            .varied
+            .iter()
+            .find(|v| !design.columns.iter().any(|c| c.name == v.name))
+        {
+            return Err(err(format!(
+                "has no column `{}`, which {} varies: add the column, or set the parameter in [fixed]",
+                v.name, self.source
+            )));
+        }
+        let mut study = self.clone();
+        study.varied = design
+            .columns
+            .iter()
+            .map(|&spec| {
+                let field = self
+                    .model
+                    .params()
+                    .iter()
+                    .position(|s| s.name == spec.name)
+                    .expect("design columns are the model's parameters");
+                // Not how the values were drawn (the design decides them) but
+                // what they range over, for the report and `rank`, which read
+                // the kind of each factor from its distribution: a real over
+                // its valid range, a boolean, a choice of the model's labels
+                // (the values are their indices).
+                let dist = match spec.kind {
+                    Kind::Bool => Distribution::Bernoulli { p: 0.5 },
+                    Kind::Choice(labels) => Distribution::Choice {
+                        values: labels.iter().map(|l| l.to_string()).collect(),
+                        weights: Vec::new(),
+                    },
+                    Kind::Real | Kind::Path => Distribution::Uniform {
+                        min: spec.min,
+                        max: spec.max,
+                    },
+                };
+                let written = match &dist {
+                    Distribution::Bernoulli { p } => {
+                        serde_json::json!({ "dist": "bernoulli", "p": p })
+                    }
+                    Distribution::Choice { values, .. } => {
+                        serde_json::json!({ "dist": "choice", "values": values })
+                    }
+                    _ => serde_json::json!({ "dist": "uniform", "min": spec.min, "max": spec.max }),
+                };
+                Varied {
+                    name: spec.name,
+                    field,
+                    spec,
+                    dist,
+                    codes: None,
+                    clamp: None,
+                    written,
+                    given: true,
+                }
+            })
+            .collect();
+        study.samples = design.rows();
+        study.given = Some(std::sync::Arc::new(design));
+        Ok(study)
     }
 
     /// [`Study::from_defaults`] for a model: `simulate --model ride`.
@@ -513,6 +608,9 @@ impl Study {
     /// The sampler's name as a study file writes it: "saltelli" and
     /// "morris" for the ranking designs.
     pub fn sampler_name(&self) -> &'static str {
+        if self.given.is_some() {
+            return "design";
+        }
         match self.design {
             Design::Points => self.sampler.name(),
             Design::Saltelli(_) => "saltelli",
@@ -1809,6 +1907,7 @@ impl Cx<'_> {
             codes,
             clamp,
             written,
+            given: false,
         })
     }
 

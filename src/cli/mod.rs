@@ -211,6 +211,13 @@ pub struct RunArgs {
     /// saltelli/morris study's rows are always csv (its ranking reads them).
     #[arg(long, value_enum, default_value_t = FormatArg::Csv)]
     pub format: FormatArg,
+    /// Evaluate your own design instead of sampling: a CSV file whose header
+    /// names parameters and whose rows are the scenarios, in order (reals in
+    /// their valid range, booleans true/false or 1/0, choices a label or its
+    /// index; a column `index` is skipped). The study supplies every other
+    /// parameter and must not vary one the design leaves out.
+    #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["samples", "seed", "shard", "resume"])]
+    pub design: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -345,7 +352,11 @@ fn print_warnings(study: &Study) {
 // run
 
 fn run_cmd(args: RunArgs) -> Result<ExitCode> {
-    let study = Study::from_file(&args.study)?;
+    let mut study = Study::from_file(&args.study)?;
+    if let Some(path) = &args.design {
+        let design = chairsim::design::GivenDesign::read(path, study.model)?;
+        study = study.with_design(design)?;
+    }
     print_warnings(&study);
     let out_dir = args.out.unwrap_or_else(|| {
         let dir = Path::new("results").join(&study.name);

@@ -990,7 +990,7 @@ fn run_into(
                 format!("`{}` {why}; use --format csv", format.name()),
             ))
         };
-        if !matches!(source, PointSource::Plain(_)) {
+        if !matches!(source, PointSource::Plain(_) | PointSource::Given(_)) {
             return refuse(
                 "is for Monte Carlo studies: a ranking design's rows are written as CSV, which its ranking reads back",
             );
@@ -1395,6 +1395,17 @@ fn study_keys(study: &Study, samples: u64, seed: u64) -> serde_json::Map<String,
     if let Some(report) = study.report.to_json() {
         m.insert("report".into(), report);
     }
+    if let Some(d) = &study.given {
+        m.insert(
+            "design".into(),
+            json!({
+                "file": d.file,
+                "rows": d.rows(),
+                "columns": d.columns.iter().map(|c| c.name).collect::<Vec<_>>(),
+                "sha256": d.sha256,
+            }),
+        );
+    }
     m
 }
 
@@ -1404,7 +1415,13 @@ fn study_json(study: &Study, samples: u64, seed: u64, precision: Precision) -> V
     let varied: Vec<Value> = study
         .varied
         .iter()
-        .map(|v| json!({ "name": v.name, "distribution": v.written() }))
+        .map(|v| {
+            let mut item = json!({ "name": v.name, "distribution": v.written() });
+            if v.is_given() {
+                item["from_design"] = true.into();
+            }
+            item
+        })
         .collect();
     let mut m = study_keys(study, samples, seed);
     m.insert("precision".into(), precision.name().into());
@@ -1437,14 +1454,20 @@ fn summary_json(
         .iter()
         .zip(&r.clamped)
         .map(|(v, &clamped)| {
-            json!({
+            let mut item = json!({
                 "name": v.name,
                 "distribution": v.written(),
                 // Probability of a value outside the valid range (clamped
                 // to it), and the scenarios where that happened.
                 "clamp_probability": v.clamp.unwrap_or(0.0),
                 "clamped_scenarios": clamped,
-            })
+            });
+            if v.is_given() {
+                // The design decides the values; the distribution says only
+                // what they range over.
+                item["from_design"] = true.into();
+            }
+            item
         })
         .collect();
     let ran = r.scenarios.end - r.scenarios.start;

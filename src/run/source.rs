@@ -25,6 +25,9 @@
 
 use serde_json::{Value, json};
 
+use std::sync::Arc;
+
+use crate::design::GivenDesign;
 use crate::error::{Error, Result};
 use crate::run::fold::Layout;
 use crate::sampling::PointSet;
@@ -290,6 +293,9 @@ pub enum PointSource {
     Plain(PointSet),
     Saltelli(SaltelliSource),
     Morris(MorrisSource),
+    /// The rows of a design the user brought ([`Study::with_design`]):
+    /// "point" i is row i's values.
+    Given(Arc<GivenDesign>),
 }
 
 impl PointSource {
@@ -298,6 +304,16 @@ impl PointSource {
     /// stopping rule, when the study has one, in stages up to `samples`.
     pub fn new(study: &Study, samples: u64, seed: u64) -> Result<Self> {
         let cmd = |m: String| Error::input("command line", "--samples", m);
+        if let Some(design) = &study.given {
+            if samples != design.rows() {
+                return Err(cmd(format!(
+                    "a design's rows are its scenarios: {} in {}, not {samples}",
+                    design.rows(),
+                    design.file
+                )));
+            }
+            return Ok(PointSource::Given(design.clone()));
+        }
         let k = study.dims();
         match study.design {
             Design::Points => Ok(PointSource::Plain(
@@ -389,6 +405,7 @@ impl PointSource {
     pub fn plan(&self, layout: Layout) -> Plan {
         match self {
             PointSource::Plain(p) => Plan::plain(p.n(), layout),
+            PointSource::Given(d) => Plan::plain(d.rows(), layout),
             PointSource::Saltelli(s) => {
                 let chunk = (layout.chunk / s.rpb).max(1) * s.rpb;
                 let parts: Vec<[u64; 2]> =
@@ -417,7 +434,8 @@ impl PointSource {
         }
     }
 
-    /// Unit point `i` into `u` (`ab`: room for a Saltelli base row, 2k).
+    /// Unit point `i` into `u` (`ab`: room for a Saltelli base row, 2k); for
+    /// a design, row `i`'s values.
     pub fn point(&self, i: u64, u: &mut [f64], ab: &mut [f64]) {
         match self {
             PointSource::Plain(p) => {
@@ -435,13 +453,14 @@ impl PointSource {
                 m.design
                     .point((i / m.steps) as usize, (i % m.steps) as usize, u);
             }
+            PointSource::Given(d) => u.copy_from_slice(d.row(i)),
         }
     }
 
     /// The lead columns of `scenarios.csv`.
     pub fn lead_header(&self) -> &'static [&'static str] {
         match self {
-            PointSource::Plain(_) => &["index"],
+            PointSource::Plain(_) | PointSource::Given(_) => &["index"],
             PointSource::Saltelli(_) => &["replicate", "base_index", "block"],
             PointSource::Morris(_) => &["trajectory", "step"],
         }
@@ -451,7 +470,7 @@ impl PointSource {
     pub fn write_lead(&self, i: u64, line: &mut String) {
         use std::fmt::Write as _;
         let _ = match self {
-            PointSource::Plain(_) => write!(line, "{i}"),
+            PointSource::Plain(_) | PointSource::Given(_) => write!(line, "{i}"),
             PointSource::Saltelli(s) => {
                 let (m, base, block) = s.coords(i);
                 write!(line, "{m},{base},{}", s.labels[block])

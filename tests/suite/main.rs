@@ -24,6 +24,7 @@ mod belted;
 mod bench;
 mod cli;
 mod comfort;
+mod design;
 mod formats;
 mod golden;
 mod gpu;
