@@ -211,12 +211,13 @@ pub struct RunArgs {
     /// saltelli/morris study's rows are always csv (its ranking reads them).
     #[arg(long, value_enum, default_value_t = FormatArg::Csv)]
     pub format: FormatArg,
-    /// Evaluate your own design instead of sampling: a CSV file whose header
-    /// names parameters and whose rows are the scenarios, in order (reals in
-    /// their valid range, booleans true/false or 1/0, choices a label or its
-    /// index; a column `index` is skipped). The study supplies every other
-    /// parameter and must not vary one the design leaves out.
-    #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["samples", "seed", "shard", "resume"])]
+    /// Evaluate your own design instead of sampling: a CSV file (or Parquet,
+    /// named .parquet) whose columns are named for parameters and whose rows
+    /// are the scenarios, in order (reals in their valid range, booleans
+    /// true/false or 1/0, choices a label or its index; a column `index` is
+    /// skipped). The study supplies every other parameter and must not vary
+    /// one the design leaves out.
+    #[arg(long, value_name = "FILE.csv|FILE.parquet", conflicts_with_all = ["samples", "seed", "shard", "resume"])]
     pub design: Option<PathBuf>,
 }
 
