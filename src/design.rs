@@ -29,6 +29,12 @@ pub const MAX_DESIGN_ROWS: u64 = 1 << 24;
 /// The most columns a design may have (more than any model has parameters).
 const MAX_DESIGN_COLUMNS: usize = 256;
 
+/// The most values a design may hold (1 GiB of f64), whatever its shape.
+pub const MAX_DESIGN_CELLS: usize = 1 << 27;
+
+/// The largest design file read (it is read whole, then checked).
+pub const MAX_DESIGN_BYTES: u64 = 1 << 30;
+
 /// A checked design: the parameters it sets, in its column order, and its
 /// values row by row, as the model's parameter fields store them
 /// (booleans 0/1, choices their index).
@@ -65,8 +71,17 @@ impl GivenDesign {
     /// name ends in `.parquet`, else CSV.
     pub fn read(path: &Path, model: ModelKind) -> Result<Self> {
         let file = path.display().to_string();
-        let bytes = std::fs::read(path)
-            .map_err(|e| Error::input(&file, "design", format!("cannot read the file: {e}")))?;
+        let cannot =
+            |e: std::io::Error| Error::input(&file, "design", format!("cannot read the file: {e}"));
+        let size = std::fs::metadata(path).map_err(cannot)?.len();
+        if size > MAX_DESIGN_BYTES {
+            return Err(Error::input(
+                &file,
+                "design",
+                format!("{size} bytes; a design file is at most {MAX_DESIGN_BYTES} (1 GiB)"),
+            ));
+        }
+        let bytes = std::fs::read(path).map_err(cannot)?;
         if path.extension().is_some_and(|x| x == "parquet") {
             Self::from_parquet_bytes(&file, bytes, model)
         } else {
@@ -286,6 +301,14 @@ impl<'a> Checker<'a> {
                 self.file,
                 format!("row {row}"),
                 format!("a design has at most {MAX_DESIGN_ROWS} (2^24) rows"),
+            ));
+        }
+        let width = self.columns.iter().flatten().count();
+        if self.values.len() + width > MAX_DESIGN_CELLS {
+            return Err(Error::input(
+                self.file,
+                format!("row {row}"),
+                format!("a design holds at most {MAX_DESIGN_CELLS} (2^27) values"),
             ));
         }
         for (cell, spec) in cells.iter().zip(&self.columns) {
