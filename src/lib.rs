@@ -16,7 +16,6 @@
 
 pub mod bench;
 pub mod comfort;
-pub mod design;
 pub mod error;
 pub mod gpu;
 pub mod html;

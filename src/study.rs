@@ -46,7 +46,6 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::design::GivenDesign;
 use crate::error::{Error, Result, did_you_mean};
 use crate::models::{Crash, Model, ModelTables, Ride, StudyView};
 use crate::registry::{Kind, OutputKind, OutputSpec, ParamSpec};
@@ -57,7 +56,10 @@ use crate::sampling::{PointSet, Sampler, SamplingError};
 pub use crate::models::MAX_SCENARIO_STEPS;
 /// Which model a study runs (see [`crate::models`]).
 pub use crate::models::ModelKind;
+
+pub mod design;
 pub use crate::models::files::{load_road, load_table};
+use design::GivenDesign;
 
 /// How a study lays out its scenarios.
 ///
@@ -334,10 +336,7 @@ impl Study {
             .iter()
             .map(|&spec| {
                 let field = self
-                    .model
-                    .params()
-                    .iter()
-                    .position(|s| s.name == spec.name)
+                    .field_index(spec.name)
                     .expect("design columns are the model's parameters");
                 // Not how the values were drawn (the design decides them) but
                 // what they range over, for the report and `rank`, which read

@@ -355,7 +355,7 @@ fn print_warnings(study: &Study) {
 fn run_cmd(args: RunArgs) -> Result<ExitCode> {
     let mut study = Study::from_file(&args.study)?;
     if let Some(path) = &args.design {
-        let design = chairsim::design::GivenDesign::read(path, study.model)?;
+        let design = chairsim::study::design::GivenDesign::read(path, study.model)?;
         study = study.with_design(design)?;
     }
     print_warnings(&study);

@@ -1409,19 +1409,23 @@ fn study_keys(study: &Study, samples: u64, seed: u64) -> serde_json::Map<String,
     m
 }
 
+/// A varied parameter's JSON `item`, marked `from_design` where a design
+/// the user brought decides its values (its distribution then says only
+/// what they range over).
+fn varied_item(v: &crate::study::Varied, mut item: Value) -> Value {
+    if v.is_given() {
+        item["from_design"] = true.into();
+    }
+    item
+}
+
 /// What a run of `study` is, before it runs: summary.json's study keys
 /// without the results (scenarios.parquet's schema metadata).
 fn study_json(study: &Study, samples: u64, seed: u64, precision: Precision) -> Value {
     let varied: Vec<Value> = study
         .varied
         .iter()
-        .map(|v| {
-            let mut item = json!({ "name": v.name, "distribution": v.written() });
-            if v.is_given() {
-                item["from_design"] = true.into();
-            }
-            item
-        })
+        .map(|v| varied_item(v, json!({ "name": v.name, "distribution": v.written() })))
         .collect();
     let mut m = study_keys(study, samples, seed);
     m.insert("precision".into(), precision.name().into());
@@ -1454,20 +1458,17 @@ fn summary_json(
         .iter()
         .zip(&r.clamped)
         .map(|(v, &clamped)| {
-            let mut item = json!({
-                "name": v.name,
-                "distribution": v.written(),
-                // Probability of a value outside the valid range (clamped
-                // to it), and the scenarios where that happened.
-                "clamp_probability": v.clamp.unwrap_or(0.0),
-                "clamped_scenarios": clamped,
-            });
-            if v.is_given() {
-                // The design decides the values; the distribution says only
-                // what they range over.
-                item["from_design"] = true.into();
-            }
-            item
+            varied_item(
+                v,
+                json!({
+                    "name": v.name,
+                    "distribution": v.written(),
+                    // Probability of a value outside the valid range (clamped
+                    // to it), and the scenarios where that happened.
+                    "clamp_probability": v.clamp.unwrap_or(0.0),
+                    "clamped_scenarios": clamped,
+                }),
+            )
         })
         .collect();
     let ran = r.scenarios.end - r.scenarios.start;

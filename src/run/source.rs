@@ -27,11 +27,11 @@ use serde_json::{Value, json};
 
 use std::sync::Arc;
 
-use crate::design::GivenDesign;
 use crate::error::{Error, Result};
 use crate::run::fold::Layout;
 use crate::sampling::PointSet;
 use crate::sensitivity::design::{Block, MorrisDesign, SaltelliDesign, replicate_seed};
+use crate::study::design::GivenDesign;
 use crate::study::{Design, Study, TARGET_N_START};
 
 /// Bootstrap resamples (Sobol' with one replicate, Morris).

@@ -169,7 +169,10 @@ fn a_bad_design_exits_2_and_writes_nothing() {
             "`pulse_peak_g at row 2 (line 3)`",
         ),
         ("mu_seat\n", "no rows"),
-        ("mu_seat,pulse_shape\n0.3,zigzag\n", "is not one of"),
+        (
+            "mu_seat,pulse_shape\n0.3,zigzag\n",
+            "unknown value \"zigzag\"",
+        ),
     ]
     .into_iter()
     .enumerate()

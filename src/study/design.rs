@@ -1,7 +1,8 @@
 //! A design the user brings (`chairsim run STUDY --design FILE.csv`): one
 //! row per scenario, one column per parameter, read and checked whole
-//! before anything runs. The study supplies every parameter the design
-//! does not set ([`crate::study::Study::with_design`]); the run then goes
+//! before anything runs, by the checks `[fixed]` and `--set` use. The
+//! study supplies every parameter the design does not set
+//! ([`crate::study::Study::with_design`]); the run then goes
 //! through the same runner as a Monte Carlo study, its scenarios in the
 //! design's row order ([`crate::run::source::PointSource::Given`]).
 //!
@@ -18,7 +19,8 @@ use std::path::Path;
 
 use sha2::{Digest, Sha256};
 
-use crate::error::{Error, Result, did_you_mean};
+use super::{check_choice, check_real, lookup_param};
+use crate::error::{Error, Result};
 use crate::models::ModelKind;
 use crate::registry::{Kind, ParamSpec};
 
@@ -233,8 +235,11 @@ impl fmt::Display for Cell {
 /// The checks both formats share: the header, then row after row.
 struct Checker<'a> {
     file: &'a str,
+    model: ModelKind,
     /// Which column sets which parameter (None: a skipped index column).
     columns: Vec<Option<&'static ParamSpec>>,
+    /// The parameters set: the values per row.
+    width: usize,
     values: Vec<f64>,
     rows: u64,
 }
@@ -251,7 +256,6 @@ impl<'a> Checker<'a> {
                 ),
             ));
         }
-        let params = model.params();
         let mut columns: Vec<Option<&'static ParamSpec>> = Vec::with_capacity(header.len());
         for (c, name) in header.iter().enumerate() {
             let field = format!("{name} (column {})", c + 1);
@@ -259,19 +263,13 @@ impl<'a> Checker<'a> {
                 columns.push(None);
                 continue;
             }
-            if model.registry().path_params.iter().any(|p| p.name == name) {
+            let spec = lookup_param(model, file, &field, name)?;
+            if matches!(spec.kind, Kind::Path) {
                 return Err(err(
                     field,
                     "a file parameter cannot vary row by row; set it in the study's [fixed]".into(),
                 ));
             }
-            let Some(spec) = params.iter().find(|p| p.name == name) else {
-                let near = did_you_mean(name, params.iter().map(|p| p.name));
-                return Err(err(
-                    field,
-                    format!("not a parameter of the {} model{near}", model.name()),
-                ));
-            };
             if columns.iter().flatten().any(|s| s.name == name.as_str()) {
                 return Err(err(field, "named twice".into()));
             }
@@ -283,9 +281,12 @@ impl<'a> Checker<'a> {
                 "names no parameter: the columns are named for the parameters they set".into(),
             ));
         }
+        let width = columns.iter().flatten().count();
         Ok(Checker {
             file,
+            model,
             columns,
+            width,
             values: Vec::new(),
             rows: 0,
         })
@@ -303,8 +304,7 @@ impl<'a> Checker<'a> {
                 format!("a design has at most {MAX_DESIGN_ROWS} (2^24) rows"),
             ));
         }
-        let width = self.columns.iter().flatten().count();
-        if self.values.len() + width > MAX_DESIGN_CELLS {
+        if self.values.len() + self.width > MAX_DESIGN_CELLS {
             return Err(Error::input(
                 self.file,
                 format!("row {row}"),
@@ -313,13 +313,8 @@ impl<'a> Checker<'a> {
         }
         for (cell, spec) in cells.iter().zip(&self.columns) {
             let Some(spec) = spec else { continue };
-            let value = parse_cell(spec, cell).map_err(|m| {
-                Error::input(
-                    self.file,
-                    format!("{} at row {row} (line {line})", spec.name),
-                    m,
-                )
-            })?;
+            let field = format!("{} at row {row} (line {line})", spec.name);
+            let value = parse_cell(self.model, self.file, &field, spec, cell)?;
             self.values.push(value);
         }
         Ok(())
@@ -349,8 +344,17 @@ fn sha256_hex(bytes: &[u8]) -> String {
         .collect()
 }
 
-/// One cell as the parameter's field stores it, or why not.
-fn parse_cell(spec: &ParamSpec, cell: &Cell) -> std::result::Result<f64, String> {
+/// One cell as the parameter's field stores it, checked as `[fixed]` and
+/// `--set` check a value (`file` and `field` name it in errors); a design
+/// also takes booleans as 1/0 and choices by index.
+fn parse_cell(
+    model: ModelKind,
+    file: &str,
+    field: &str,
+    spec: &ParamSpec,
+    cell: &Cell,
+) -> Result<f64> {
+    let err = |m: String| Error::input(file, field, m);
     let number = match cell {
         Cell::Number(x) => Some(*x),
         Cell::Text(t) => t.parse::<f64>().ok(),
@@ -358,41 +362,27 @@ fn parse_cell(spec: &ParamSpec, cell: &Cell) -> std::result::Result<f64, String>
     };
     match spec.kind {
         Kind::Real => {
-            let x = number.ok_or_else(|| format!("`{cell}` is not a number"))?;
-            if !x.is_finite() || x < spec.min || x > spec.max {
-                return Err(format!(
-                    "{cell} is outside the valid range {} ({})",
-                    spec.allowed_text(),
-                    spec.unit
-                ));
-            }
-            Ok(x)
+            let x = number.ok_or_else(|| err(format!("`{cell}` is not a number")))?;
+            check_real(model, file, field, spec, x)
         }
         Kind::Bool => match (cell, number) {
             (Cell::Bool(b), _) => Ok(f64::from(u8::from(*b))),
             (Cell::Text(t), _) if t == "true" => Ok(1.0),
             (Cell::Text(t), _) if t == "false" => Ok(0.0),
             (_, Some(x)) if x == 0.0 || x == 1.0 => Ok(x),
-            _ => Err(format!("`{cell}` is not true, false, 1 or 0")),
+            _ => Err(err(format!("`{cell}` is not true, false, 1 or 0"))),
         },
-        Kind::Choice(labels) => {
-            if let Cell::Text(t) = cell
-                && let Some(i) = labels.iter().position(|l| l == t)
-            {
-                return Ok(i as f64);
-            }
-            match number {
-                Some(x) if x >= 0.0 && x.fract() == 0.0 && (x as usize) < labels.len() => Ok(x),
-                _ => Err(format!(
-                    "`{cell}` is not one of {} (or its index, 0 to {})",
-                    spec.allowed_text(),
-                    labels.len() - 1
-                )),
-            }
-        }
-        // The per-scenario parameters have no file among them (the header
-        // refuses the file parameters).
-        Kind::Path => Err("a file parameter cannot vary row by row".into()),
+        Kind::Choice(labels) => match (cell, number) {
+            (_, Some(x)) if x >= 0.0 && x.fract() == 0.0 && (x as usize) < labels.len() => Ok(x),
+            (Cell::Text(t), None) => check_choice(file, field, spec, labels, t),
+            _ => Err(err(format!(
+                "`{cell}` is not one of {} (or its index, 0 to {})",
+                spec.allowed_text(),
+                labels.len() - 1
+            ))),
+        },
+        // The header refuses the file parameters.
+        Kind::Path => Err(err("a file parameter cannot vary row by row".into())),
     }
 }
 
@@ -442,7 +432,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("`pulse_peak_g at row 2 (line 3)`"), "{e}");
-        assert!(e.contains("outside the valid range"), "{e}");
+        assert!(e.contains("is out of range: allowed 0 to 60"), "{e}");
     }
 
     #[test]
@@ -499,7 +489,7 @@ mod tests {
             ("", "no parameter"),
             ("mu_seat\n", "no rows"),
             ("mu_seat,mu_seat\n0.3,0.3\n", "named twice"),
-            ("mu_seat\nNaN\n", "outside the valid range"),
+            ("mu_seat\nNaN\n", "must be a finite number"),
             ("mu_seat\nabc\n", "not a number"),
             (
                 "mu_seat,pulse_peak_g\n0.3\n",
