@@ -41,6 +41,41 @@ pub struct ParamSpec {
 }
 
 impl ParamSpec {
+    /// The parameter as `chairsim params --json` lists it (and the Python
+    /// package's `chairsim.params`): name, unit, meaning, kind, default and,
+    /// for a real, the valid and typical ranges; for a choice, its labels.
+    pub fn to_json(&self) -> serde_json::Value {
+        use serde_json::Value;
+        let mut m = serde_json::Map::new();
+        m.insert("name".into(), self.name.into());
+        m.insert("unit".into(), self.unit.into());
+        m.insert("doc".into(), self.doc.into());
+        match self.kind {
+            Kind::Real => {
+                m.insert("kind".into(), "real".into());
+                m.insert("default".into(), self.default.into());
+                m.insert("min".into(), self.min.into());
+                m.insert("max".into(), self.max.into());
+                m.insert("typical_min".into(), self.typical_min.into());
+                m.insert("typical_max".into(), self.typical_max.into());
+            }
+            Kind::Bool => {
+                m.insert("kind".into(), "bool".into());
+                m.insert("default".into(), (self.default != 0.0).into());
+            }
+            Kind::Choice(values) => {
+                m.insert("kind".into(), "choice".into());
+                m.insert("default".into(), values[self.default as usize].into());
+                m.insert("values".into(), values.to_vec().into());
+            }
+            Kind::Path => {
+                m.insert("kind".into(), "path".into());
+                m.insert("default".into(), Value::Null);
+            }
+        }
+        Value::Object(m)
+    }
+
     /// The default rendered as a user would write it in a study file.
     pub fn default_text(&self) -> String {
         match self.kind {
@@ -116,6 +151,44 @@ pub struct OutputSpec {
 }
 
 impl OutputSpec {
+    /// Which summaries show it first: "quantiles", "probability" or none.
+    pub fn headline_name(&self) -> Option<&'static str> {
+        match self.headline.show {
+            Show::No => None,
+            Show::Quantiles(_) => Some("quantiles"),
+            Show::Probability(_) => Some("probability"),
+        }
+    }
+
+    /// Its kind as the listings name it: "real", "bool" or "label".
+    pub fn kind_name(&self) -> &'static str {
+        match self.kind {
+            OutputKind::Real => "real",
+            OutputKind::Bool => "bool",
+            OutputKind::Label(_) => "label",
+        }
+    }
+
+    /// The output as `chairsim outputs --json` lists it (and the Python
+    /// package's `chairsim.outputs`).
+    pub fn to_json(&self) -> serde_json::Value {
+        let mut m = serde_json::Map::new();
+        m.insert("name".into(), self.name.into());
+        m.insert("unit".into(), self.unit.into());
+        m.insert("doc".into(), self.doc.into());
+        m.insert("headline".into(), self.headline_name().into());
+        m.insert(
+            "ranked_by_default".into(),
+            self.headline.rank.is_some().into(),
+        );
+        m.insert("defined_when".into(), self.defined_when.into());
+        m.insert("kind".into(), self.kind_name().into());
+        if let OutputKind::Label(values) = self.kind {
+            m.insert("values".into(), values.to_vec().into());
+        }
+        serde_json::Value::Object(m)
+    }
+
     /// Whether output `j` of `specs` is undefined in the scenario whose
     /// values (in registry order) are `values`: its event did not happen.
     pub fn undefined_in(specs: &[OutputSpec], j: usize, values: &[f64]) -> bool {

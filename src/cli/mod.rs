@@ -1002,7 +1002,7 @@ fn params_cmd(args: ParamsArgs) -> Result<ExitCode> {
     };
     let mut out = std::io::stdout().lock();
     if args.json {
-        let list: Vec<Value> = specs.iter().map(|s| param_json(s)).collect();
+        let list: Vec<Value> = specs.iter().map(|s| s.to_json()).collect();
         serde_json::to_writer_pretty(&mut out, &list)?;
         writeln!(out)?;
     } else {
@@ -1074,44 +1074,11 @@ fn outputs_cmd(args: ParamsArgs) -> Result<ExitCode> {
         ModelArg::Ride => chairsim::study::ModelKind::Ride,
     };
     let specs = kind.outputs();
-    let kind_text = |o: &chairsim::registry::OutputSpec| match o.kind {
-        chairsim::registry::OutputKind::Real => "real".to_string(),
-        chairsim::registry::OutputKind::Bool => "bool".to_string(),
-        chairsim::registry::OutputKind::Label(_) => "label".to_string(),
-    };
-    let headline = |o: &chairsim::registry::OutputSpec| match o.headline.show {
-        chairsim::registry::Show::No => None,
-        chairsim::registry::Show::Quantiles(_) => Some("quantiles"),
-        chairsim::registry::Show::Probability(_) => Some("probability"),
-    };
     let mut out = std::io::stdout().lock();
     if args.json {
         let list: Vec<Value> = specs
             .iter()
-            .map(|o| {
-                let mut v = json!({
-                    "name": o.name,
-                    "unit": o.unit,
-                    "doc": o.doc,
-                    "headline": headline(o),
-                    "ranked_by_default": o.headline.rank.is_some(),
-                    "defined_when": o.defined_when,
-                });
-                let m = v.as_object_mut().expect("object");
-                match o.kind {
-                    chairsim::registry::OutputKind::Real => {
-                        m.insert("kind".into(), "real".into());
-                    }
-                    chairsim::registry::OutputKind::Bool => {
-                        m.insert("kind".into(), "bool".into());
-                    }
-                    chairsim::registry::OutputKind::Label(values) => {
-                        m.insert("kind".into(), "label".into());
-                        m.insert("values".into(), values.to_vec().into());
-                    }
-                }
-                v
-            })
+            .map(chairsim::registry::OutputSpec::to_json)
             .collect();
         serde_json::to_writer_pretty(&mut out, &list)?;
         writeln!(out)?;
@@ -1119,7 +1086,7 @@ fn outputs_cmd(args: ParamsArgs) -> Result<ExitCode> {
         let rows: Vec<[String; 5]> = specs
             .iter()
             .map(|o| {
-                let mut role = headline(o).unwrap_or("-").to_string();
+                let mut role = o.headline_name().unwrap_or("-").to_string();
                 if o.headline.rank.is_some() {
                     role.push_str(", ranked");
                 }
@@ -1130,7 +1097,7 @@ fn outputs_cmd(args: ParamsArgs) -> Result<ExitCode> {
                 [
                     o.name.to_string(),
                     o.unit.to_string(),
-                    kind_text(o),
+                    o.kind_name().to_string(),
                     role,
                     doc,
                 ]
@@ -1141,33 +1108,4 @@ fn outputs_cmd(args: ParamsArgs) -> Result<ExitCode> {
     }
     out.flush()?;
     Ok(ExitCode::SUCCESS)
-}
-
-fn param_json(s: &ParamSpec) -> Value {
-    let mut v = json!({ "name": s.name, "unit": s.unit, "doc": s.doc });
-    let m = v.as_object_mut().expect("object");
-    match s.kind {
-        Kind::Real => {
-            m.insert("kind".into(), "real".into());
-            m.insert("default".into(), s.default.into());
-            m.insert("min".into(), s.min.into());
-            m.insert("max".into(), s.max.into());
-            m.insert("typical_min".into(), s.typical_min.into());
-            m.insert("typical_max".into(), s.typical_max.into());
-        }
-        Kind::Bool => {
-            m.insert("kind".into(), "bool".into());
-            m.insert("default".into(), (s.default != 0.0).into());
-        }
-        Kind::Choice(values) => {
-            m.insert("kind".into(), "choice".into());
-            m.insert("default".into(), values[s.default as usize].into());
-            m.insert("values".into(), values.to_vec().into());
-        }
-        Kind::Path => {
-            m.insert("kind".into(), "path".into());
-            m.insert("default".into(), Value::Null);
-        }
-    }
-    v
 }
