@@ -107,7 +107,7 @@ impl GivenDesign {
             .iter()
             .map(|f| f.name().clone())
             .collect();
-        let mut checker = Checker::new(file, &header, model)?;
+        let mut checker = Checker::new(file, &header, model, false)?;
         let reader = builder
             .build()
             .map_err(|e| err("file".into(), format!("not Parquet: {e}")))?;
@@ -179,7 +179,7 @@ impl GivenDesign {
             .iter()
             .map(str::to_string)
             .collect();
-        let mut checker = Checker::new(file, &header, model)?;
+        let mut checker = Checker::new(file, &header, model, true)?;
         for record in reader.records() {
             let line = checker.rows + 2;
             let record =
@@ -242,10 +242,13 @@ struct Checker<'a> {
     width: usize,
     values: Vec<f64>,
     rows: u64,
+    /// A CSV file, whose messages also name the line (a Parquet file has
+    /// none).
+    lines: bool,
 }
 
 impl<'a> Checker<'a> {
-    fn new(file: &'a str, header: &[String], model: ModelKind) -> Result<Self> {
+    fn new(file: &'a str, header: &[String], model: ModelKind, lines: bool) -> Result<Self> {
         let err = |field: String, message: String| Error::input(file, field, message);
         if header.len() > MAX_DESIGN_COLUMNS {
             return Err(err(
@@ -289,14 +292,14 @@ impl<'a> Checker<'a> {
             width,
             values: Vec::new(),
             rows: 0,
+            lines,
         })
     }
 
     /// The next row's cells (one per header column).
     fn push(&mut self, cells: &[Cell]) -> Result<()> {
         self.rows += 1;
-        // CSV line: the header is line 1.
-        let (row, line) = (self.rows, self.rows + 1);
+        let row = self.rows;
         if row > MAX_DESIGN_ROWS {
             return Err(Error::input(
                 self.file,
@@ -313,7 +316,12 @@ impl<'a> Checker<'a> {
         }
         for (cell, spec) in cells.iter().zip(&self.columns) {
             let Some(spec) = spec else { continue };
-            let field = format!("{} at row {row} (line {line})", spec.name);
+            let field = if self.lines {
+                // The header is line 1.
+                format!("{} at row {row} (line {})", spec.name, row + 1)
+            } else {
+                format!("{} at row {row}", spec.name)
+            };
             let value = parse_cell(self.model, self.file, &field, spec, cell)?;
             self.values.push(value);
         }
@@ -481,6 +489,20 @@ mod tests {
             e.contains("column `mu_seat`") && e.contains("missing values"),
             "{e}"
         );
+        // A Parquet file has rows but no lines: the message names the row.
+        let batch = RecordBatch::try_from_iter(vec![(
+            "pulse_peak_g",
+            Arc::new(Float64Array::from(vec![5.0, 5000.0])) as ArrayRef,
+        )])
+        .unwrap();
+        let mut bytes = Vec::new();
+        let mut w = parquet::arrow::ArrowWriter::try_new(&mut bytes, batch.schema(), None).unwrap();
+        w.write(&batch).unwrap();
+        w.close().unwrap();
+        let e = GivenDesign::from_parquet_bytes("d.parquet", bytes, ModelKind::Crash)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("field `pulse_peak_g at row 2`:"), "{e}");
     }
 
     #[test]
