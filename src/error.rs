@@ -58,6 +58,10 @@ pub enum Error {
     /// CPU on this variant alone.
     #[error("the GPU engine failed")]
     Gpu(#[from] GpuError),
+    /// The run was cancelled ([`crate::run::RunOptions::cancel`]) before
+    /// it finished.
+    #[error("the run was interrupted")]
+    Interrupted,
     /// A study file is not valid TOML.
     #[error("{}: not a valid TOML study file", path.display())]
     Toml {

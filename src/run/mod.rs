@@ -43,7 +43,7 @@ pub mod source;
 use std::fmt::Write as _;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
@@ -364,6 +364,11 @@ pub struct RunOptions {
     /// fewer than 4096 scenarios has one). `progress` stays the count of
     /// scenarios written.
     pub activity: Option<std::sync::Arc<AtomicU64>>,
+    /// Set from another thread to stop the run (Ctrl-C in the Python
+    /// package): the workers skip the scenarios they have not started and
+    /// the run returns [`Error::Interrupted`]; as after any error, nothing
+    /// is put in place and the partial files are removed.
+    pub cancel: Option<std::sync::Arc<AtomicBool>>,
 }
 
 impl Default for RunOptions {
@@ -381,6 +386,7 @@ impl Default for RunOptions {
             checkpoint_every: Duration::from_secs(1),
             format: ScenarioFormat::Csv,
             activity: None,
+            cancel: None,
         }
     }
 }
@@ -479,16 +485,24 @@ pub(crate) fn simulate_points<T: BatchReal>(
     gpu: Kernels<'_>,
     count: usize,
     point: &(dyn Fn(usize, &mut PointScratch) + Sync),
-    simulated: &(dyn Fn(usize) + Sync),
+    watch: Watch<'_>,
 ) -> Result<Vec<Row>> {
     match study.model {
         ModelKind::Crash => {
-            simulate_model::<Crash, T>(study, tables, pool, gpu, count, point, simulated)
+            simulate_model::<Crash, T>(study, tables, pool, gpu, count, point, watch)
         }
-        ModelKind::Ride => {
-            simulate_model::<Ride, T>(study, tables, pool, gpu, count, point, simulated)
-        }
+        ModelKind::Ride => simulate_model::<Ride, T>(study, tables, pool, gpu, count, point, watch),
     }
+}
+
+/// What the workers of [`simulate_points`] report to and ask of the run:
+/// `simulated` counts the scenarios each task finished; `halted` says the
+/// run was cancelled ([`RunOptions::cancel`]), after which the remaining
+/// tasks skip their scenarios and the call returns [`Error::Interrupted`].
+#[derive(Clone, Copy)]
+pub(crate) struct Watch<'a> {
+    pub simulated: &'a (dyn Fn(usize) + Sync),
+    pub halted: &'a (dyn Fn() -> bool + Sync),
 }
 
 /// [`simulate_points`] for the study's model `M`. On the CPU, tasks of
@@ -504,7 +518,7 @@ fn simulate_model<M: Model, T: BatchReal>(
     gpu: Kernels<'_>,
     count: usize,
     point: &(dyn Fn(usize, &mut PointScratch) + Sync),
-    simulated: &(dyn Fn(usize) + Sync),
+    watch: Watch<'_>,
 ) -> Result<Vec<Row>> {
     let k = study.dims();
     let scratch = || PointScratch {
@@ -530,8 +544,11 @@ fn simulate_model<M: Model, T: BatchReal>(
                     .collect()
             });
             let params: Vec<M::Params<f64>> = sampled.iter().map(|(p, _)| *p).collect();
+            if (watch.halted)() {
+                return Err(Error::Interrupted);
+            }
             let sims = kernel.simulate(&params, study.tables::<M>())?;
-            simulated(count);
+            (watch.simulated)(count);
             sampled.into_iter().zip(sims).map(row).collect()
         }
         None => {
@@ -541,6 +558,9 @@ fn simulate_model<M: Model, T: BatchReal>(
                 (0..count.div_ceil(per_task))
                     .into_par_iter()
                     .map_init(scratch, |s, task| {
+                        if (watch.halted)() {
+                            return Vec::new();
+                        }
                         let range = task * per_task..((task + 1) * per_task).min(count);
                         let sampled: Vec<(M::Params<f64>, ClampMask)> =
                             range.map(|j| sample(s, j)).collect();
@@ -550,7 +570,7 @@ fn simulate_model<M: Model, T: BatchReal>(
                         } else {
                             M::simulate_batch::<T>(&params, tables)
                         };
-                        simulated(sims.len());
+                        (watch.simulated)(sims.len());
                         sampled.into_iter().zip(sims).map(row).collect::<Vec<Row>>()
                     })
                     .flatten_iter()
@@ -558,6 +578,10 @@ fn simulate_model<M: Model, T: BatchReal>(
             })
         }
     };
+    if (watch.halted)() {
+        // Some tasks skipped their scenarios: the rows are not the batch.
+        return Err(Error::Interrupted);
+    }
     Ok(rows)
 }
 
@@ -615,6 +639,7 @@ fn execute<T: BatchReal>(
     fold: &mut Fold,
     progress: &dyn Fn(u64),
     activity: Option<&AtomicU64>,
+    cancel: Option<&AtomicBool>,
     encode: &ChunkEncoder<'_>,
     sink: &mut ChunkSink<'_>,
 ) -> Result<()> {
@@ -626,6 +651,7 @@ fn execute<T: BatchReal>(
             a.fetch_add(k as u64, Ordering::Relaxed);
         }
     };
+    let halted = || cancel.is_some_and(|c| c.load(Ordering::Relaxed));
     let span = match gpu.batch_size(study.model) {
         Some(b) => (b as u64 / chunk_size).clamp(1, GPU_CHUNKS),
         None => CPU_BATCH_CHUNKS,
@@ -645,7 +671,10 @@ fn execute<T: BatchReal>(
             gpu,
             (end - start) as usize,
             &point,
-            &simulated,
+            Watch {
+                simulated: &simulated,
+                halted: &halted,
+            },
         )
     };
     // Each chunk's totals and encoding are its own (the fold merges them in
@@ -673,6 +702,9 @@ fn execute<T: BatchReal>(
                 .collect()
         });
         for (c, (totals, encoded)) in chunks.iter().zip(prepared) {
+            if halted() {
+                return Err(Error::Interrupted);
+            }
             let closed = fold.absorb(&totals);
             sink(c.start, rows_of(c), encoded, closed.as_ref(), fold)?;
             progress(fold.done());
@@ -771,6 +803,7 @@ pub fn run_in_memory_on(
             &mut fold,
             &|_| {},
             None,
+            None,
             &|_, _| Encoded::Nothing,
             &mut sink,
         )?,
@@ -784,6 +817,7 @@ pub fn run_in_memory_on(
             gpu,
             &mut fold,
             &|_| {},
+            None,
             None,
             &|_, _| Encoded::Nothing,
             &mut sink,
@@ -1146,6 +1180,7 @@ fn run_into(
                     &mut fold,
                     progress,
                     opts.activity.as_deref(),
+                    opts.cancel.as_deref(),
                     &encode,
                     &mut sink,
                 )?,
@@ -1160,6 +1195,7 @@ fn run_into(
                     &mut fold,
                     progress,
                     opts.activity.as_deref(),
+                    opts.cancel.as_deref(),
                     &encode,
                     &mut sink,
                 )?,
@@ -1560,6 +1596,47 @@ mod tests {
         run_into(study, &opts, &Engine::cpu(), &|_| {}, &mut NoHooks, dir).unwrap()
     }
 
+    /// A cancelled run stops at the next task, returns `Interrupted` and
+    /// leaves nothing in the results directory: cancelled before it starts,
+    /// and from its first chunk's progress call, mid-run.
+    #[test]
+    fn a_cancelled_run_stops_and_writes_nothing() {
+        let study = tiny(N);
+        for when_done in [None, Some(1)] {
+            let out = tempfile::tempdir().unwrap();
+            let dir = out.path().join("run");
+            let cancel = std::sync::Arc::new(AtomicBool::new(when_done.is_none()));
+            let opts = RunOptions {
+                out_dir: dir.clone(),
+                threads: Some(2),
+                layout: Layout {
+                    chunk: TEST_CHUNK,
+                    block_chunks: 2,
+                },
+                cancel: Some(cancel.clone()),
+                ..Default::default()
+            };
+            let chunks = AtomicU64::new(0);
+            let e = run_study(&study, &opts, &|done| {
+                chunks.fetch_add(1, Ordering::Relaxed);
+                if when_done.is_some_and(|k| done >= k) {
+                    cancel.store(true, Ordering::Relaxed);
+                }
+            })
+            .unwrap_err();
+            assert!(matches!(e, Error::Interrupted), "{e}");
+            // Mid-run: one chunk written, then no more.
+            let expected = u64::from(when_done.is_some());
+            assert_eq!(chunks.load(Ordering::Relaxed), expected);
+            let left: Vec<_> = std::fs::read_dir(out.path())
+                .unwrap()
+                .flat_map(|e| std::fs::read_dir(e.unwrap().path()).into_iter().flatten())
+                .map(|e| e.unwrap().file_name())
+                .collect();
+            assert!(left.is_empty(), "{left:?}");
+        }
+    }
+
     #[test]
     fn files_do_not_depend_on_threads() {
         // Several chunks, with a ragged tail.
@@ -1668,7 +1745,10 @@ mod tests {
             Kernels::default(),
             N as usize,
             &point,
-            &|_| {},
+            Watch {
+                simulated: &|_| {},
+                halted: &|| false,
+            },
         )
         .unwrap();
         let chunk = |c: &[Row]| BlockTotals::of_rows(&study, c);
