@@ -16,6 +16,8 @@
 //! * [`regression`]: SRC and PRCC with intervals.
 //! * [`samples`]: the sample-file layouts (SALib's row order), written and
 //!   read back with any model's outputs appended.
+//! * [`salib`]: SALib's problem definitions, headerless sample files and
+//!   result files.
 //! * [`testfn`]: Ishigami and the Sobol' G-function with their analytic
 //!   indices (validation and benchmarks).
 //!
@@ -28,6 +30,7 @@ pub mod design;
 pub mod given_data;
 pub mod morris;
 pub mod regression;
+pub mod salib;
 pub mod samples;
 pub mod sobol;
 pub mod testfn;

@@ -197,12 +197,35 @@ fn input(path: &Path, field: &str, message: String) -> Error {
     Error::input(path.display().to_string(), field, message)
 }
 
-fn csv_reader(path: &Path) -> Result<csv::Reader<BufReader<File>>> {
-    let file = File::open(path).map_err(|e| Error::unreadable(path, e))?;
+/// A sample file to read: on disk, or its text made in memory (a SALib
+/// sample file and its results in this layout,
+/// [`crate::sensitivity::salib::sample_table`]), named by `path` in
+/// messages either way.
+pub struct SampleFile<'a> {
+    pub path: &'a Path,
+    pub text: Option<Vec<u8>>,
+}
+
+impl<'a> SampleFile<'a> {
+    pub fn on_disk(path: &'a Path) -> Self {
+        SampleFile { path, text: None }
+    }
+}
+
+type Reader = csv::Reader<Box<dyn std::io::Read>>;
+
+fn csv_reader(file: SampleFile<'_>) -> Result<Reader> {
+    let source: Box<dyn std::io::Read> = match file.text {
+        Some(text) => Box::new(std::io::Cursor::new(text)),
+        None => {
+            let f = File::open(file.path).map_err(|e| Error::unreadable(file.path, e))?;
+            Box::new(BufReader::with_capacity(1 << 20, f))
+        }
+    };
     Ok(csv::ReaderBuilder::new()
         .has_headers(true)
         .flexible(false)
-        .from_reader(BufReader::with_capacity(1 << 20, file)))
+        .from_reader(source))
 }
 
 fn csv_error(path: &Path, e: csv::Error) -> Error {
@@ -220,7 +243,7 @@ fn csv_error(path: &Path, e: csv::Error) -> Error {
 
 /// The header's column names; a name given twice is refused, since every
 /// column is looked up by name and the second would be silently ignored.
-fn headers(path: &Path, r: &mut csv::Reader<BufReader<File>>) -> Result<Vec<String>> {
+fn headers(path: &Path, r: &mut Reader) -> Result<Vec<String>> {
     let h = r.byte_headers().map_err(|e| csv_error(path, e))?;
     let head: Vec<String> = h
         .iter()
@@ -542,7 +565,17 @@ pub fn read_saltelli(
     columns: &[String],
     space: Option<&Space>,
 ) -> Result<SaltelliTable> {
-    let mut r = csv_reader(path)?;
+    read_saltelli_in(SampleFile::on_disk(path), columns, space)
+}
+
+/// [`read_saltelli`] of a [`SampleFile`].
+pub fn read_saltelli_in(
+    file: SampleFile<'_>,
+    columns: &[String],
+    space: Option<&Space>,
+) -> Result<SaltelliTable> {
+    let path = file.path;
+    let mut r = csv_reader(file)?;
     let head = headers(path, &mut r)?;
     let layout =
         "the Saltelli layout of `chairsim sa sample` is [replicate,]base_index,block,<factors>";
@@ -723,7 +756,18 @@ pub fn read_morris(
     space: Option<&Space>,
     levels: u32,
 ) -> Result<MorrisTable> {
-    let mut r = csv_reader(path)?;
+    read_morris_in(SampleFile::on_disk(path), columns, space, levels)
+}
+
+/// [`read_morris`] of a [`SampleFile`].
+pub fn read_morris_in(
+    file: SampleFile<'_>,
+    columns: &[String],
+    space: Option<&Space>,
+    levels: u32,
+) -> Result<MorrisTable> {
+    let path = file.path;
+    let mut r = csv_reader(file)?;
     let head = headers(path, &mut r)?;
     let layout = "the Morris layout of `chairsim sa sample` is trajectory,step,<factors>";
     let c_traj = find(path, &head, "trajectory", layout)?;
@@ -939,7 +983,18 @@ pub fn read_points_where(
     space: &Space,
     keep: Option<(&str, &[&str])>,
 ) -> Result<PointTable> {
-    let mut r = csv_reader(path)?;
+    read_points_in(SampleFile::on_disk(path), columns, space, keep)
+}
+
+/// [`read_points_where`] of a [`SampleFile`].
+pub fn read_points_in(
+    file: SampleFile<'_>,
+    columns: &[String],
+    space: &Space,
+    keep: Option<(&str, &[&str])>,
+) -> Result<PointTable> {
+    let path = file.path;
+    let mut r = csv_reader(file)?;
     let head = headers(path, &mut r)?;
     let fc = space_columns(path, &head, space)?;
     let keep = match keep {

@@ -200,6 +200,32 @@ impl GivenDesign {
         checker.finish(sha256_hex(bytes))
     }
 
+    /// A headerless design, its rows' cells already split (a SALib sample
+    /// file: `crate::sensitivity::salib::rows_of_text`), whose columns are
+    /// `header`; `bytes` is the file, for its digest. Messages name rows
+    /// counted from 1 (the file's lines, blank and `#` lines aside).
+    pub fn from_rows(
+        file: &str,
+        header: &[String],
+        rows: &[Vec<String>],
+        bytes: &[u8],
+        model: ModelKind,
+    ) -> Result<Self> {
+        let mut checker = Checker::new(file, header, model, false)?;
+        for row in rows {
+            if row.len() != header.len() {
+                return Err(Error::input(
+                    file,
+                    format!("row {}", checker.rows + 1),
+                    format!("{} cells for {} columns", row.len(), header.len()),
+                ));
+            }
+            let cells: Vec<Cell> = row.iter().map(|c| Cell::Text(c.clone())).collect();
+            checker.push(&cells)?;
+        }
+        checker.finish(sha256_hex(bytes))
+    }
+
     /// Scenarios (rows).
     pub fn rows(&self) -> u64 {
         (self.values.len() / self.columns.len()) as u64
