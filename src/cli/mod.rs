@@ -219,6 +219,11 @@ pub struct RunArgs {
     /// one the design leaves out.
     #[arg(long, value_name = "FILE.csv|FILE.parquet", conflicts_with_all = ["samples", "seed", "shard", "resume"])]
     pub design: Option<PathBuf>,
+    /// SALib's problem (its parameter file, or the problem dict as .json):
+    /// the --design is then a sample file as `salib sample` writes it, with
+    /// no header, its columns the problem's names in order.
+    #[arg(long, value_name = "PROBLEM", requires = "design")]
+    pub salib_problem: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]
@@ -355,7 +360,23 @@ fn print_warnings(study: &Study) {
 fn run_cmd(args: RunArgs) -> Result<ExitCode> {
     let mut study = Study::from_file(&args.study)?;
     if let Some(path) = &args.design {
-        let design = chairsim::study::design::GivenDesign::read(path, study.model)?;
+        let design = match &args.salib_problem {
+            Some(problem) => {
+                use chairsim::sensitivity::salib;
+                let names = salib::Problem::from_file(problem)?.names;
+                let bytes = salib::read_bounded(path)?;
+                let file = path.display().to_string();
+                let rows = salib::rows_of_text(&file, &bytes, Some(names.len()))?;
+                chairsim::study::design::GivenDesign::from_rows(
+                    &file,
+                    &names,
+                    &rows,
+                    &bytes,
+                    study.model,
+                )?
+            }
+            None => chairsim::study::design::GivenDesign::read(path, study.model)?,
+        };
         study = study.with_design(design)?;
     }
     print_warnings(&study);

@@ -27,7 +27,8 @@ use chairsim::sensitivity::AnalysisError;
 use chairsim::sensitivity::design::{MorrisDesign, SaltelliDesign, replicate_seed};
 use chairsim::sensitivity::morris::morris_indices;
 use chairsim::sensitivity::regression::{self, RegressionIndices};
-use chairsim::sensitivity::samples::{self, Exclusions};
+use chairsim::sensitivity::salib;
+use chairsim::sensitivity::samples::{self, Exclusions, SampleFile};
 use chairsim::sensitivity::sobol::{self, CiChoice, CiMethod, SobolIndices, SobolOptions, pairs};
 
 /// Where command-line errors point.
@@ -47,6 +48,32 @@ pub enum SaCommand {
     Sample(SampleArgs),
     /// Compute sensitivity indices of output columns of a sample file.
     Analyze(AnalyzeArgs),
+    /// Write output columns of a results CSV as SALib's `analyze -Y` reads them.
+    ///
+    /// One row per scenario, in the file's order, space-separated, after a
+    /// `#` line naming the columns (np.loadtxt skips it): booleans as 1/0,
+    /// a missing value as nan, and every column of a scenario whose status
+    /// is not ok as nan (SALib cannot drop a unit; its indices then come
+    /// out nan, where `sa analyze` drops the unit and counts it).
+    Export(ExportArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// The results: a CSV with a header, such as a run's scenarios.csv.
+    #[arg(long, value_name = "FILE.csv")]
+    pub scenarios: PathBuf,
+    /// An output column to write (repeat, or separate by commas), in order.
+    #[arg(
+        long = "column",
+        value_name = "Y",
+        required = true,
+        value_delimiter = ','
+    )]
+    pub columns: Vec<String>,
+    /// The result file to write.
+    #[arg(long, value_name = "FILE.txt")]
+    pub out: PathBuf,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -154,12 +181,67 @@ pub struct AnalyzeArgs {
     /// Where second-order indices go [default: <out>_s2.csv] (designs with BA blocks).
     #[arg(long, value_name = "FILE.csv")]
     pub s2_out: Option<PathBuf>,
+    /// SALib's problem (its parameter file, or the problem dict as .json):
+    /// --samples is then a sample file as `salib sample` writes it (no
+    /// header; SALib's row order, with or without second order), the
+    /// factors and groups are the problem's, and --results holds the
+    /// outputs.
+    #[arg(
+        long,
+        value_name = "PROBLEM",
+        conflicts_with = "space",
+        requires = "results"
+    )]
+    pub salib_problem: Option<PathBuf>,
+    /// With --salib-problem: the outputs, one row per sample row in order:
+    /// a CSV with a header (the scenarios.csv of `run --design SAMPLES
+    /// --salib-problem PROBLEM`, whose status column is used) or a
+    /// headerless SALib result file, whose columns --column names by
+    /// position, from 0.
+    #[arg(long, value_name = "FILE", requires = "salib_problem")]
+    pub results: Option<PathBuf>,
+}
+
+/// A SALib problem, its sample file's rows and their results.
+struct Salib {
+    problem: salib::Problem,
+    rows: Vec<Vec<String>>,
+    results: salib::Results,
+}
+
+impl Salib {
+    /// The sample file in chairsim's `layout`, with the results.
+    fn file<'a>(&self, a: &'a AnalyzeArgs, layout: salib::Layout) -> Result<SampleFile<'a>> {
+        let file = a.samples.display().to_string();
+        let text = salib::sample_table(&self.problem, &file, &self.rows, &self.results, layout)?;
+        Ok(SampleFile {
+            path: &a.samples,
+            text: Some(text),
+        })
+    }
+
+    /// The groups (SALib's D).
+    fn groups(&self) -> usize {
+        let mut seen: Vec<&str> = Vec::new();
+        match &self.problem.groups {
+            Some(g) => {
+                for x in g {
+                    if !seen.contains(&x.as_str()) {
+                        seen.push(x);
+                    }
+                }
+                seen.len()
+            }
+            None => self.problem.names.len(),
+        }
+    }
 }
 
 pub fn run(args: SaArgs) -> Result<ExitCode> {
     match args.command {
         SaCommand::Sample(a) => sample_cmd(a),
         SaCommand::Analyze(a) => analyze_cmd(a),
+        SaCommand::Export(a) => export_cmd(a),
     }
 }
 
@@ -384,10 +466,37 @@ fn analyze_cmd(a: AnalyzeArgs) -> Result<ExitCode> {
             return Err(cmdline("--column", format!("`{c}` is given twice")));
         }
     }
-    let space = a.space.as_deref().map(Space::from_file).transpose()?;
+    let (space, salib) = match (&a.salib_problem, &a.results) {
+        (Some(problem), Some(results)) => {
+            let problem = salib::Problem::from_file(problem)?;
+            let space = problem.space()?;
+            let rows = salib::read_rows(&a.samples, Some(problem.names.len()))?;
+            let results = salib::read_results(results, &problem.names)?;
+            if rows.len() != results.rows.len() {
+                return Err(Error::input(
+                    a.samples.display().to_string(),
+                    "rows",
+                    format!(
+                        "{} rows, but the results have {}: one result row per sample row, in order",
+                        rows.len(),
+                        results.rows.len()
+                    ),
+                )
+                .into());
+            }
+            let salib = Salib {
+                problem,
+                rows,
+                results,
+            };
+            (Some(space), Some(salib))
+        }
+        _ => (a.space.as_deref().map(Space::from_file).transpose()?, None),
+    };
+    let salib = salib.as_ref();
     match a.method {
-        AnalyzeMethod::Sobol => analyze_sobol(&a, space.as_ref()),
-        AnalyzeMethod::Morris => analyze_morris(&a, space.as_ref()),
+        AnalyzeMethod::Sobol => analyze_sobol(&a, space.as_ref(), salib),
+        AnalyzeMethod::Morris => analyze_morris(&a, space.as_ref(), salib),
         AnalyzeMethod::Src | AnalyzeMethod::Prcc => {
             let Some(space) = space else {
                 return Err(cmdline(
@@ -395,13 +504,55 @@ fn analyze_cmd(a: AnalyzeArgs) -> Result<ExitCode> {
                     "src and prcc need --space SPACE.toml to tell the factor columns from the outputs",
                 ));
             };
-            analyze_regression(&a, &space)
+            analyze_regression(&a, &space, salib)
         }
     }
 }
 
-fn analyze_sobol(a: &AnalyzeArgs, space: Option<&Space>) -> Result<ExitCode> {
-    let t = samples::read_saltelli(&a.samples, &a.columns, space)?;
+/// The Saltelli table of --samples: chairsim's layout, or SALib's with
+/// BA blocks (its `sobol.sample` default) or without, whichever the row
+/// count allows and the layout check accepts.
+fn saltelli_table(
+    a: &AnalyzeArgs,
+    space: Option<&Space>,
+    salib: Option<&Salib>,
+) -> Result<samples::SaltelliTable> {
+    let Some(s) = salib else {
+        return Ok(samples::read_saltelli(&a.samples, &a.columns, space)?);
+    };
+    let rows = s.results.rows.len();
+    let d = s.groups();
+    let mut last = None;
+    for second_order in [true, false] {
+        let per = 2 + d * (1 + usize::from(second_order));
+        if !rows.is_multiple_of(per) {
+            continue;
+        }
+        let file = s.file(a, salib::Layout::Saltelli { second_order })?;
+        match samples::read_saltelli_in(file, &a.columns, space) {
+            Ok(t) => return Ok(t),
+            Err(e) => last = Some(e),
+        }
+    }
+    Err(match last {
+        Some(e) => e.into(),
+        None => Error::input(
+            a.samples.display().to_string(),
+            "rows",
+            format!(
+                "{rows} rows is neither N × (2D + 2) nor N × (D + 2) for the problem's D = {d}: not a SALib Saltelli sample of this problem"
+            ),
+        )
+        .into(),
+    })
+}
+
+fn analyze_sobol(
+    a: &AnalyzeArgs,
+    space: Option<&Space>,
+    salib: Option<&Salib>,
+) -> Result<ExitCode> {
+    let t = saltelli_table(a, space, salib)?;
     let opts = SobolOptions {
         ci: match a.ci {
             CiArg::Auto => CiChoice::Auto,
@@ -572,8 +723,20 @@ fn write_s2(path: &Path, groups: &[String], columns: &[String], ix: &[SobolIndic
     Ok(())
 }
 
-fn analyze_morris(a: &AnalyzeArgs, space: Option<&Space>) -> Result<ExitCode> {
-    let t = samples::read_morris(&a.samples, &a.columns, space, a.levels)?;
+fn analyze_morris(
+    a: &AnalyzeArgs,
+    space: Option<&Space>,
+    salib: Option<&Salib>,
+) -> Result<ExitCode> {
+    let t = match salib {
+        Some(s) => samples::read_morris_in(
+            s.file(a, salib::Layout::Morris)?,
+            &a.columns,
+            space,
+            a.levels,
+        )?,
+        None => samples::read_morris(&a.samples, &a.columns, space, a.levels)?,
+    };
     let mut out = Vec::new();
     for (o, d) in t.data.iter().enumerate() {
         out.push(
@@ -631,14 +794,19 @@ fn analyze_morris(a: &AnalyzeArgs, space: Option<&Space>) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn analyze_regression(a: &AnalyzeArgs, space: &Space) -> Result<ExitCode> {
+fn analyze_regression(a: &AnalyzeArgs, space: &Space, salib: Option<&Salib>) -> Result<ExitCode> {
     if space.is_grouped() {
         return Err(cmdline(
             "--space",
             "src and prcc rank single factors; the space has [groups]",
         ));
     }
-    let t = samples::read_points(&a.samples, &a.columns, space)?;
+    let t = match salib {
+        Some(s) => {
+            samples::read_points_in(s.file(a, salib::Layout::Points)?, &a.columns, space, None)?
+        }
+        None => samples::read_points(&a.samples, &a.columns, space)?,
+    };
     type Method =
         fn(&[Vec<f64>], &[f64], f64) -> std::result::Result<RegressionIndices, AnalysisError>;
     let (name, f): (&str, Method) = match a.method {
@@ -699,5 +867,74 @@ fn analyze_regression(a: &AnalyzeArgs, space: &Space) -> Result<ExitCode> {
         Ok(())
     })?;
     let _ = writeln!(err, "  wrote {}", a.out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+// ---------------------------------------------------------------------------
+// export
+
+fn export_cmd(a: ExportArgs) -> Result<ExitCode> {
+    let path = &a.scenarios;
+    let file = path.display().to_string();
+    let bytes = salib::read_bounded(path)?;
+    let mut r = csv::ReaderBuilder::new().from_reader(&bytes[..]);
+    let csv_err = |e: csv::Error| Error::Csv {
+        path: path.clone(),
+        source: e,
+    };
+    let head: Vec<String> = r
+        .headers()
+        .map_err(csv_err)?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let mut cols = Vec::new();
+    for (i, c) in a.columns.iter().enumerate() {
+        if a.columns[..i].contains(c) {
+            return Err(cmdline("--column", format!("`{c}` is given twice")));
+        }
+        let at = head.iter().position(|h| h == c).ok_or_else(|| {
+            Error::input(
+                &file,
+                c,
+                match chairsim::registry::nearest_name(c, head.iter().map(String::as_str)) {
+                    Some(n) => format!("no such column; did you mean `{n}`?"),
+                    None => format!("no such column; the columns are {}", head.join(", ")),
+                },
+            )
+        })?;
+        cols.push(at);
+    }
+    let status = head.iter().position(|h| h == samples::STATUS_COLUMN);
+    let (mut rows, mut not_ok, mut missing) = (Vec::new(), 0u64, 0u64);
+    for rec in r.records() {
+        let rec = rec.map_err(csv_err)?;
+        let ok = status.is_none_or(|s| rec.get(s) == Some(samples::OK_STATUS));
+        if !ok {
+            not_ok += 1;
+        }
+        let row: Vec<String> = cols
+            .iter()
+            .map(|&c| {
+                let v = rec.get(c).unwrap_or("");
+                if v.is_empty() && ok {
+                    missing += 1;
+                }
+                if ok { v.to_string() } else { String::new() }
+            })
+            .collect();
+        rows.push(row);
+    }
+    write_atomically(&a.out, |w| {
+        salib::write_results(w, &a.columns, rows.iter().cloned())
+    })?;
+    let mut err = std::io::stderr().lock();
+    let _ = writeln!(
+        err,
+        "sa export: {} rows of {} to {}; {not_ok} rows whose status is not ok and {missing} missing values written as nan",
+        rows.len(),
+        a.columns.join(", "),
+        a.out.display()
+    );
     Ok(ExitCode::SUCCESS)
 }

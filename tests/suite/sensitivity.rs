@@ -1211,3 +1211,331 @@ fn cli_extreme_distribution_parameters_sample_correctly_or_exit_2() {
         .stderr(predicates::str::contains(message));
     }
 }
+
+// ---------------------------------------------------------------------------
+// SALib's files (issue 16 item 3)
+
+/// A chairsim sample file's factor columns as SALib writes a sample file
+/// (no header, space-separated), and its output column `y` as a SALib
+/// result file: the same numbers, SALib's layout.
+fn as_salib_files(dir: &Sandbox, samples: &str, lead: usize, factors: usize, y: &str) {
+    let (head, rows) = read_csv(&dir.path(samples));
+    let c = head.iter().position(|h| h == y).unwrap();
+    let x: String = rows
+        .iter()
+        .map(|r| r[lead..lead + factors].join(" ") + "\n")
+        .collect();
+    dir.write("X.txt", &x);
+    let ys: String = rows.iter().map(|r| r[c].clone() + "\n").collect();
+    dir.write("Y.txt", &ys);
+}
+
+/// The index columns of an indices file (everything but the output's name).
+fn indices_without_output(dir: &Sandbox, name: &str) -> Vec<Vec<String>> {
+    let (head, rows) = read_csv(&dir.path(name));
+    let out = head.iter().position(|h| h == "output").unwrap();
+    rows.into_iter()
+        .map(|mut r| {
+            r.remove(out);
+            r
+        })
+        .collect()
+}
+
+/// A Saltelli design written in SALib's layout (headerless X, a Y file)
+/// with SALib's parameter file gives the indices of the same design in
+/// chairsim's layout, digit for digit: with BA blocks (SALib's default)
+/// and without, told apart by the row count and the layout check.
+#[test]
+fn salib_saltelli_files_give_chairsims_indices() {
+    for second_order in [true, false] {
+        let dir = Sandbox::new();
+        dir.write("space.toml", ISHIGAMI_SPACE);
+        let pi = "3.141592653589793";
+        dir.write(
+            "problem.txt",
+            &format!("x1 -{pi} {pi}\nx2 -{pi} {pi}\nx3 -{pi} {pi}\n"),
+        );
+        let mut args = vec![
+            "sa",
+            "sample",
+            "--method",
+            "saltelli",
+            "--space",
+            "space.toml",
+            "--n",
+            "128",
+            "--seed",
+            "5",
+            "--out",
+            "s.csv",
+        ];
+        if second_order {
+            args.push("--second-order");
+        }
+        chairsim(&dir, &args).success();
+        evaluate_file(&dir.path("s.csv"), &["x1", "x2", "x3"], &["Y"], |x, _| {
+            vec![ishigami(x, A, B).to_string()]
+        });
+        as_salib_files(&dir, "s.csv", 2, 3, "Y");
+        let analyze = |extra: &[&str], out: &str| {
+            let mut a = vec!["sa", "analyze", "--method", "sobol", "--resamples", "100"];
+            a.extend_from_slice(extra);
+            a.extend_from_slice(&["--out", out]);
+            chairsim(&dir, &a).success();
+        };
+        analyze(&["--samples", "s.csv", "--column", "Y"], "ours.csv");
+        analyze(
+            &[
+                "--salib-problem",
+                "problem.txt",
+                "--samples",
+                "X.txt",
+                "--results",
+                "Y.txt",
+                "--column",
+                "0",
+            ],
+            "salib.csv",
+        );
+        assert_eq!(
+            indices_without_output(&dir, "salib.csv"),
+            indices_without_output(&dir, "ours.csv"),
+            "second order: {second_order}"
+        );
+        if second_order {
+            assert_eq!(dir.read("salib_s2.csv").lines().count(), 4);
+        }
+    }
+}
+
+/// The same for Morris trajectories (SALib's `morris.sample` layout: G + 1
+/// rows per trajectory), with the problem dict as JSON.
+#[test]
+fn salib_morris_files_give_chairsims_indices() {
+    let dir = Sandbox::new();
+    let space: String = "[vary]\n".to_string()
+        + &(1..=4)
+            .map(|i| format!("x{i} = {{ dist = \"uniform\", min = 0, max = 1 }}\n"))
+            .collect::<String>();
+    dir.write("space.toml", &space);
+    dir.write(
+        "problem.json",
+        r#"{"num_vars": 4, "names": ["x1", "x2", "x3", "x4"], "bounds": [[0, 1], [0, 1], [0, 1], [0, 1]]}"#,
+    );
+    chairsim(
+        &dir,
+        &[
+            "sa",
+            "sample",
+            "--method",
+            "morris",
+            "--space",
+            "space.toml",
+            "--n",
+            "40",
+            "--levels",
+            "4",
+            "--seed",
+            "1",
+            "--out",
+            "m.csv",
+        ],
+    )
+    .success();
+    let a = [0.0, 1.0, 4.5, 9.0];
+    evaluate_file(
+        &dir.path("m.csv"),
+        &["x1", "x2", "x3", "x4"],
+        &["Y"],
+        |x, _| vec![g_function(x, &a).to_string()],
+    );
+    as_salib_files(&dir, "m.csv", 2, 4, "Y");
+    let common = ["sa", "analyze", "--method", "morris", "--levels", "4"];
+    let mut ours = common.to_vec();
+    ours.extend_from_slice(&["--samples", "m.csv", "--column", "Y", "--out", "ours.csv"]);
+    chairsim(&dir, &ours).success();
+    let mut salib = common.to_vec();
+    salib.extend_from_slice(&[
+        "--salib-problem",
+        "problem.json",
+        "--samples",
+        "X.txt",
+        "--results",
+        "Y.txt",
+        "--column",
+        "0",
+        "--out",
+        "salib.csv",
+    ]);
+    chairsim(&dir, &salib).success();
+    assert_eq!(
+        indices_without_output(&dir, "salib.csv"),
+        indices_without_output(&dir, "ours.csv")
+    );
+}
+
+/// `run --design X.txt --salib-problem P`: a headerless SALib sample file
+/// runs as the same design with a header does; `sa export` writes its
+/// outputs as SALib reads them (a `#` line naming the columns, booleans
+/// 1/0, nan for a missing value and for every output of a scenario whose
+/// status is not ok).
+#[test]
+fn a_salib_sample_file_runs_as_a_design_and_exports_for_salib() {
+    let dir = Sandbox::new();
+    dir.write("study.toml", "[study]\nname = \"s\"\nmodel = \"crash\"\n");
+    dir.write("problem.txt", "mu_seat 0.3 0.6\npulse_peak_g 3 8\n");
+    dir.write(
+        "X.txt",
+        "3.0e-01 4.0e+00\n0.45 5\n\n# a comment\n6.0e-01\t8\n",
+    );
+    dir.write(
+        "X.csv",
+        "mu_seat,pulse_peak_g\n3.0e-01,4.0e+00\n0.45,5\n6.0e-01,8\n",
+    );
+    for (design, out) in [("X.txt", "a"), ("X.csv", "b")] {
+        let mut args = vec!["run", "study.toml", "--design", design, "--out", out];
+        if design == "X.txt" {
+            args.extend_from_slice(&["--salib-problem", "problem.txt"]);
+        }
+        chairsim(&dir, &args).success();
+    }
+    assert_eq!(dir.read("a/scenarios.csv"), dir.read("b/scenarios.csv"));
+    chairsim(
+        &dir,
+        &[
+            "sa",
+            "export",
+            "--scenarios",
+            "a/scenarios.csv",
+            "--column",
+            "head_excursion_m",
+            "--column",
+            "contact",
+            "--out",
+            "Y.txt",
+        ],
+    )
+    .success();
+    let (head, rows) = read_csv(&dir.path("a/scenarios.csv"));
+    let at = |name: &str| head.iter().position(|h| h == name).unwrap();
+    let mut expected = String::from("# head_excursion_m contact\n");
+    for r in &rows {
+        let contact = if r[at("contact")] == "true" { "1" } else { "0" };
+        expected += &format!("{} {contact}\n", r[at("head_excursion_m")]);
+    }
+    assert_eq!(dir.read("Y.txt"), expected);
+    dir.write("r.csv", "index,y,status\n0,1.5,ok\n1,2.5,unstable\n2,,ok\n");
+    chairsim(
+        &dir,
+        &[
+            "sa",
+            "export",
+            "--scenarios",
+            "r.csv",
+            "--column",
+            "y",
+            "--out",
+            "y.txt",
+        ],
+    )
+    .success()
+    .stderr(predicates::str::contains(
+        "1 rows whose status is not ok and 1 missing",
+    ));
+    assert_eq!(dir.read("y.txt"), "# y\n1.5\nnan\nnan\n");
+}
+
+/// What SALib has and chairsim cannot take, or files that do not fit
+/// their problem, exit 2 naming the file and what is wrong.
+#[test]
+fn salib_input_errors_exit_2() {
+    let dir = Sandbox::new();
+    dir.write("study.toml", "[study]\nname = \"s\"\nmodel = \"crash\"\n");
+    dir.write("problem.txt", "mu_seat 0.3 0.6\npulse_peak_g 3 8\n");
+    dir.write(
+        "weibull.json",
+        r#"{"names": ["a"], "bounds": [[1, 2]], "dists": ["weibull"]}"#,
+    );
+    dir.write("X.txt", "0.3 4\n0.45\n");
+    dir.write("X4.txt", "0.1 0.2\n0.1 0.3\n0.2 0.3\n0.2 0.2\n");
+    dir.write("X5.txt", "0.1 0.2\n0.1 0.3\n0.2 0.3\n0.2 0.2\n0.3 0.3\n");
+    dir.write("Y3.txt", "1\n2\n3\n");
+    dir.write("Y5.txt", "1\n2\n3\n4\n5\n");
+    let cases: [(&[&str], &str); 4] = [
+        (
+            &[
+                "run",
+                "study.toml",
+                "--design",
+                "X.txt",
+                "--salib-problem",
+                "problem.txt",
+            ],
+            "X.txt: field `line 2`: 1 values where the file's rows have 2",
+        ),
+        (
+            &[
+                "sa",
+                "analyze",
+                "--method",
+                "sobol",
+                "--salib-problem",
+                "weibull.json",
+                "--samples",
+                "X4.txt",
+                "--results",
+                "Y3.txt",
+                "--column",
+                "0",
+                "--out",
+                "o.csv",
+            ],
+            "SALib's `weibull` has no chairsim twin",
+        ),
+        (
+            &[
+                "sa",
+                "analyze",
+                "--method",
+                "sobol",
+                "--salib-problem",
+                "problem.txt",
+                "--samples",
+                "X4.txt",
+                "--results",
+                "Y3.txt",
+                "--column",
+                "0",
+                "--out",
+                "o.csv",
+            ],
+            "4 rows, but the results have 3",
+        ),
+        (
+            &[
+                "sa",
+                "analyze",
+                "--method",
+                "sobol",
+                "--salib-problem",
+                "problem.txt",
+                "--samples",
+                "X5.txt",
+                "--results",
+                "Y5.txt",
+                "--column",
+                "0",
+                "--out",
+                "o.csv",
+            ],
+            "5 rows is neither N × (2D + 2) nor N × (D + 2)",
+        ),
+    ];
+    for (args, message) in cases {
+        chairsim(&dir, args)
+            .code(2)
+            .stderr(predicates::str::contains(message));
+    }
+    assert!(!dir.path("o.csv").exists() && !dir.path("results").exists());
+}
