@@ -358,3 +358,18 @@ def test_a_progress_bar_goes_to_stderr(capsys):
     pytest.importorskip("tqdm")
     chairsim.run(STUDIES / "rail-reference.toml", samples=32, progress=True)
     assert "scenarios" in capsys.readouterr().err
+
+
+def test_the_salib_example_shows_the_same_indices():
+    """examples/salib_sobol.py: SALib's sample, chairsim.evaluate, SALib's
+    analysis and `chairsim sa analyze` on the same files agree."""
+    pytest.importorskip("SALib")
+    done = subprocess.run(
+        [sys.executable, str(REPO / "examples" / "salib_sobol.py"), "--n", "32"]
+        + ["--chairsim", str(binary())],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "the two agree" in done.stdout, done.stdout
