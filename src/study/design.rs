@@ -469,6 +469,14 @@ mod tests {
         assert!(e.contains("is out of range: allowed 0 to 60"), "{e}");
     }
 
+    fn parquet_of(batch: &arrow_array::RecordBatch) -> Vec<u8> {
+        let mut bytes = Vec::new();
+        let mut w = parquet::arrow::ArrowWriter::try_new(&mut bytes, batch.schema(), None).unwrap();
+        w.write(batch).unwrap();
+        w.close().unwrap();
+        bytes
+    }
+
     #[test]
     fn reads_a_parquet_design_as_its_csv_twin() {
         use std::sync::Arc;
@@ -487,10 +495,7 @@ mod tests {
             ("pulse_peak_g", Arc::new(Int64Array::from(vec![4, 9]))),
         ];
         let batch = RecordBatch::try_from_iter(columns).unwrap();
-        let mut bytes = Vec::new();
-        let mut w = parquet::arrow::ArrowWriter::try_new(&mut bytes, batch.schema(), None).unwrap();
-        w.write(&batch).unwrap();
-        w.close().unwrap();
+        let bytes = parquet_of(&batch);
         let p = GivenDesign::from_parquet_bytes("d.parquet", bytes, ModelKind::Crash).unwrap();
         let c = read(
             "mu_seat,pulse_shape,lap_belt,pulse_peak_g\n0.3,triangle,true,4\n0.5,half_sine,0,9\n",
@@ -504,10 +509,7 @@ mod tests {
             Arc::new(Float64Array::from(vec![Some(0.3), None])) as ArrayRef,
         )])
         .unwrap();
-        let mut bytes = Vec::new();
-        let mut w = parquet::arrow::ArrowWriter::try_new(&mut bytes, batch.schema(), None).unwrap();
-        w.write(&batch).unwrap();
-        w.close().unwrap();
+        let bytes = parquet_of(&batch);
         let e = GivenDesign::from_parquet_bytes("d.parquet", bytes, ModelKind::Crash)
             .unwrap_err()
             .to_string();
@@ -521,10 +523,7 @@ mod tests {
             Arc::new(Float64Array::from(vec![5.0, 5000.0])) as ArrayRef,
         )])
         .unwrap();
-        let mut bytes = Vec::new();
-        let mut w = parquet::arrow::ArrowWriter::try_new(&mut bytes, batch.schema(), None).unwrap();
-        w.write(&batch).unwrap();
-        w.close().unwrap();
+        let bytes = parquet_of(&batch);
         let e = GivenDesign::from_parquet_bytes("d.parquet", bytes, ModelKind::Crash)
             .unwrap_err()
             .to_string();
