@@ -13,7 +13,7 @@ The same library as the ``chairsim`` command line, called in process:
   columns are parameter names.
 
 Long calls release the GIL, show a progress bar (tqdm, in terminals and
-notebooks, when installed) and stop on Ctrl-C with ``KeyboardInterrupt``,
+notebooks) and stop on Ctrl-C with ``KeyboardInterrupt``,
 leaving no files behind. Bad input raises :class:`InputError` with the
 message the command line prints; other failures :class:`ChairsimError`.
 """

@@ -355,7 +355,6 @@ def test_the_gpu_engine_runs_from_python():
 
 
 def test_a_progress_bar_goes_to_stderr(capsys):
-    pytest.importorskip("tqdm")
     chairsim.run(STUDIES / "rail-reference.toml", samples=32, progress=True)
     assert "scenarios" in capsys.readouterr().err
 
