@@ -261,14 +261,11 @@ fn run(
         ));
     }
     let mut warnings = study.warnings.clone();
-    if let Some(n) = samples.filter(|n| !n.is_power_of_two())
-        && study.sampler_name() == "saltelli"
-    {
-        warnings.push(format!(
-            "samples = {n} is not a power of two: the Saltelli base is a scrambled Sobol' net only at powers of two ({} is the next)",
-            n.next_power_of_two()
-        ));
-    }
+    warnings.extend(chairsim::ranking::saltelli_samples_warning(
+        &study,
+        samples,
+        "samples =",
+    ));
     let activity = Arc::new(AtomicU64::new(0));
     let cancel = Arc::new(AtomicBool::new(false));
     let opts = RunOptions {
@@ -308,27 +305,27 @@ fn run(
     };
     let outcome = std::thread::scope(|scope| -> PyResult<chairsim::error::Result<()>> {
         let worker = scope.spawn(work);
+        // Whether the run finished within `polls` polls of 5 ms (None: no
+        // limit), with the GIL released.
+        let wait = |polls: Option<u32>| {
+            py.detach(|| {
+                let mut left = polls;
+                while !worker.is_finished() && left != Some(0) {
+                    std::thread::sleep(Duration::from_millis(5));
+                    left = left.map(|n| n - 1);
+                }
+                worker.is_finished()
+            })
+        };
         let stop = |e: PyErr| {
             cancel.store(true, Ordering::Relaxed);
             // Waits for the workers to leave what they started, so that
             // nothing runs on once the exception is raised.
-            py.detach(|| {
-                while !worker.is_finished() {
-                    std::thread::sleep(Duration::from_millis(5));
-                }
-            });
+            wait(None);
             e
         };
         loop {
-            let finished = py.detach(|| {
-                for _ in 0..20 {
-                    if worker.is_finished() {
-                        return true;
-                    }
-                    std::thread::sleep(Duration::from_millis(5));
-                }
-                worker.is_finished()
-            });
+            let finished = wait(Some(20));
             py.check_signals().map_err(stop)?;
             if let Some(callback) = &progress {
                 let total = total.load(Ordering::Relaxed);

@@ -81,13 +81,8 @@ fn progress_bar(name: &str) -> indicatif::ProgressBar {
 /// `chairsim run` on a ranking study: runs it, prints the summary and the
 /// ranking to stderr.
 pub fn run_cmd(study: &Study, opts: &RunOptions) -> anyhow::Result<ExitCode> {
-    if let Some(n) = opts.samples.filter(|n| !n.is_power_of_two())
-        && study.sampler_name() == "saltelli"
-    {
-        eprintln!(
-            "warning: --samples {n} is not a power of two: the Saltelli base is a scrambled Sobol' net only at powers of two ({} is the next)",
-            n.next_power_of_two()
-        );
+    if let Some(w) = chairsim::ranking::saltelli_samples_warning(study, opts.samples, "--samples") {
+        eprintln!("warning: {w}");
     }
     let bar = progress_bar(&study.name);
     let result = run_ranking_with_report(study, opts, &|done, most| {

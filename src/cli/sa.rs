@@ -202,39 +202,27 @@ pub struct AnalyzeArgs {
     pub results: Option<PathBuf>,
 }
 
-/// A SALib problem, its sample file's rows and their results.
-struct Salib {
-    problem: salib::Problem,
-    rows: Vec<Vec<String>>,
-    results: salib::Results,
+/// --samples in chairsim's `layout`, from a SALib sample file and its
+/// results.
+fn salib_file<'a>(
+    a: &'a AnalyzeArgs,
+    s: &salib::Samples,
+    layout: salib::Layout,
+) -> Result<SampleFile<'a>> {
+    Ok(SampleFile {
+        path: &a.samples,
+        text: Some(s.table(layout)?),
+    })
 }
 
-impl Salib {
-    /// The sample file in chairsim's `layout`, with the results.
-    fn file<'a>(&self, a: &'a AnalyzeArgs, layout: salib::Layout) -> Result<SampleFile<'a>> {
-        let file = a.samples.display().to_string();
-        let text = salib::sample_table(&self.problem, &file, &self.rows, &self.results, layout)?;
-        Ok(SampleFile {
-            path: &a.samples,
-            text: Some(text),
-        })
-    }
-
-    /// The groups (SALib's D).
-    fn groups(&self) -> usize {
-        let mut seen: Vec<&str> = Vec::new();
-        match &self.problem.groups {
-            Some(g) => {
-                for x in g {
-                    if !seen.contains(&x.as_str()) {
-                        seen.push(x);
-                    }
-                }
-                seen.len()
-            }
-            None => self.problem.names.len(),
+/// Refuses a column named twice.
+fn distinct(columns: &[String]) -> Result<()> {
+    for (i, c) in columns.iter().enumerate() {
+        if columns[..i].contains(c) {
+            return Err(cmdline("--column", format!("`{c}` is given twice")));
         }
     }
+    Ok(())
 }
 
 pub fn run(args: SaArgs) -> Result<ExitCode> {
@@ -461,35 +449,13 @@ fn analyze_cmd(a: AnalyzeArgs) -> Result<ExitCode> {
             format!("must be an even number ≥ 2, got {}", a.levels),
         ));
     }
-    for (i, c) in a.columns.iter().enumerate() {
-        if a.columns[..i].contains(c) {
-            return Err(cmdline("--column", format!("`{c}` is given twice")));
-        }
-    }
+    distinct(&a.columns)?;
     let (space, salib) = match (&a.salib_problem, &a.results) {
         (Some(problem), Some(results)) => {
             let problem = salib::Problem::from_file(problem)?;
             let space = problem.space()?;
-            let rows = salib::read_rows(&a.samples, Some(problem.names.len()))?;
-            let results = salib::read_results(results, &problem.names)?;
-            if rows.len() != results.rows.len() {
-                return Err(Error::input(
-                    a.samples.display().to_string(),
-                    "rows",
-                    format!(
-                        "{} rows, but the results have {}: one result row per sample row, in order",
-                        rows.len(),
-                        results.rows.len()
-                    ),
-                )
-                .into());
-            }
-            let salib = Salib {
-                problem,
-                rows,
-                results,
-            };
-            (Some(space), Some(salib))
+            let samples = salib::Samples::read(problem, &a.samples, results)?;
+            (Some(space), Some(samples))
         }
         _ => (a.space.as_deref().map(Space::from_file).transpose()?, None),
     };
@@ -515,20 +481,19 @@ fn analyze_cmd(a: AnalyzeArgs) -> Result<ExitCode> {
 fn saltelli_table(
     a: &AnalyzeArgs,
     space: Option<&Space>,
-    salib: Option<&Salib>,
+    salib: Option<&salib::Samples>,
 ) -> Result<samples::SaltelliTable> {
     let Some(s) = salib else {
         return Ok(samples::read_saltelli(&a.samples, &a.columns, space)?);
     };
-    let rows = s.results.rows.len();
-    let d = s.groups();
+    let rows = s.rows();
     let mut last = None;
     for second_order in [true, false] {
-        let per = 2 + d * (1 + usize::from(second_order));
-        if !rows.is_multiple_of(per) {
+        let layout = salib::Layout::Saltelli { second_order };
+        if !rows.is_multiple_of(s.unit_rows(layout)) {
             continue;
         }
-        let file = s.file(a, salib::Layout::Saltelli { second_order })?;
+        let file = salib_file(a, s, layout)?;
         match samples::read_saltelli_in(file, &a.columns, space) {
             Ok(t) => return Ok(t),
             Err(e) => last = Some(e),
@@ -540,7 +505,8 @@ fn saltelli_table(
             a.samples.display().to_string(),
             "rows",
             format!(
-                "{rows} rows is neither N × (2D + 2) nor N × (D + 2) for the problem's D = {d}: not a SALib Saltelli sample of this problem"
+                "{rows} rows is neither N × (2D + 2) nor N × (D + 2) for the problem's D = {}: not a SALib Saltelli sample of this problem",
+                s.groups()
             ),
         )
         .into(),
@@ -550,7 +516,7 @@ fn saltelli_table(
 fn analyze_sobol(
     a: &AnalyzeArgs,
     space: Option<&Space>,
-    salib: Option<&Salib>,
+    salib: Option<&salib::Samples>,
 ) -> Result<ExitCode> {
     let t = saltelli_table(a, space, salib)?;
     let opts = SobolOptions {
@@ -726,11 +692,11 @@ fn write_s2(path: &Path, groups: &[String], columns: &[String], ix: &[SobolIndic
 fn analyze_morris(
     a: &AnalyzeArgs,
     space: Option<&Space>,
-    salib: Option<&Salib>,
+    salib: Option<&salib::Samples>,
 ) -> Result<ExitCode> {
     let t = match salib {
         Some(s) => samples::read_morris_in(
-            s.file(a, salib::Layout::Morris)?,
+            salib_file(a, s, salib::Layout::Morris)?,
             &a.columns,
             space,
             a.levels,
@@ -794,7 +760,11 @@ fn analyze_morris(
     Ok(ExitCode::SUCCESS)
 }
 
-fn analyze_regression(a: &AnalyzeArgs, space: &Space, salib: Option<&Salib>) -> Result<ExitCode> {
+fn analyze_regression(
+    a: &AnalyzeArgs,
+    space: &Space,
+    salib: Option<&salib::Samples>,
+) -> Result<ExitCode> {
     if space.is_grouped() {
         return Err(cmdline(
             "--space",
@@ -802,9 +772,12 @@ fn analyze_regression(a: &AnalyzeArgs, space: &Space, salib: Option<&Salib>) -> 
         ));
     }
     let t = match salib {
-        Some(s) => {
-            samples::read_points_in(s.file(a, salib::Layout::Points)?, &a.columns, space, None)?
-        }
+        Some(s) => samples::read_points_in(
+            salib_file(a, s, salib::Layout::Points)?,
+            &a.columns,
+            space,
+            None,
+        )?,
         None => samples::read_points(&a.samples, &a.columns, space)?,
     };
     type Method =
@@ -874,67 +847,18 @@ fn analyze_regression(a: &AnalyzeArgs, space: &Space, salib: Option<&Salib>) -> 
 // export
 
 fn export_cmd(a: ExportArgs) -> Result<ExitCode> {
-    let path = &a.scenarios;
-    let file = path.display().to_string();
-    let bytes = salib::read_bounded(path)?;
-    let mut r = csv::ReaderBuilder::new().from_reader(&bytes[..]);
-    let csv_err = |e: csv::Error| Error::Csv {
-        path: path.clone(),
-        source: e,
-    };
-    let head: Vec<String> = r
-        .headers()
-        .map_err(csv_err)?
-        .iter()
-        .map(str::to_string)
-        .collect();
-    let mut cols = Vec::new();
-    for (i, c) in a.columns.iter().enumerate() {
-        if a.columns[..i].contains(c) {
-            return Err(cmdline("--column", format!("`{c}` is given twice")));
-        }
-        let at = head.iter().position(|h| h == c).ok_or_else(|| {
-            Error::input(
-                &file,
-                c,
-                match chairsim::registry::nearest_name(c, head.iter().map(String::as_str)) {
-                    Some(n) => format!("no such column; did you mean `{n}`?"),
-                    None => format!("no such column; the columns are {}", head.join(", ")),
-                },
-            )
-        })?;
-        cols.push(at);
-    }
-    let status = head.iter().position(|h| h == samples::STATUS_COLUMN);
-    let (mut rows, mut not_ok, mut missing) = (Vec::new(), 0u64, 0u64);
-    for rec in r.records() {
-        let rec = rec.map_err(csv_err)?;
-        let ok = status.is_none_or(|s| rec.get(s) == Some(samples::OK_STATUS));
-        if !ok {
-            not_ok += 1;
-        }
-        let row: Vec<String> = cols
-            .iter()
-            .map(|&c| {
-                let v = rec.get(c).unwrap_or("");
-                if v.is_empty() && ok {
-                    missing += 1;
-                }
-                if ok { v.to_string() } else { String::new() }
-            })
-            .collect();
-        rows.push(row);
-    }
-    write_atomically(&a.out, |w| {
-        salib::write_results(w, &a.columns, rows.iter().cloned())
-    })?;
+    distinct(&a.columns)?;
+    let done = salib::export(&a.scenarios, &a.columns)?;
+    write_atomically(&a.out, |w| w.write_all(done.text.as_bytes()))?;
     let mut err = std::io::stderr().lock();
     let _ = writeln!(
         err,
-        "sa export: {} rows of {} to {}; {not_ok} rows whose status is not ok and {missing} missing values written as nan",
-        rows.len(),
+        "sa export: {} rows of {} to {}; {} rows whose status is not ok and {} missing values written as nan",
+        done.rows,
         a.columns.join(", "),
-        a.out.display()
+        a.out.display(),
+        done.not_ok,
+        done.missing
     );
     Ok(ExitCode::SUCCESS)
 }

@@ -1281,6 +1281,23 @@ pub fn write_ranking_csv(path: &Path, r: &Ranking) -> Result<()> {
 /// `samples` overrides the study's base rows or trajectories).
 pub use crate::run::RunOptions;
 
+/// The warning a Saltelli ranking run gets when its base-row count
+/// (`samples`, as the caller names it in `given`: `--samples`) is not a
+/// power of two, where the scrambled Sobol' base loses its net property.
+pub fn saltelli_samples_warning(
+    study: &Study,
+    samples: Option<u64>,
+    given: &str,
+) -> Option<String> {
+    let n = samples.filter(|n| !n.is_power_of_two())?;
+    (study.sampler_name() == "saltelli").then(|| {
+        format!(
+            "{given} {n} is not a power of two: the Saltelli base is a scrambled Sobol' net only at powers of two ({} is the next)",
+            n.next_power_of_two()
+        )
+    })
+}
+
 /// The stopping rule's course.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TargetOutcome {

@@ -15,19 +15,20 @@
 //!   per scenario, one column per factor in the problem's order, no header,
 //!   separated by spaces (or commas, or tabs); SALib's Saltelli and Morris
 //!   row orders are chairsim's ([`crate::sensitivity::samples`]), so
-//!   [`sample_table`] only adds the layout columns and the results.
+//!   [`Samples::table`] only adds the layout columns and the results.
 //! * A result file is what SALib's `analyze -Y` reads (`np.loadtxt`): one
-//!   row per scenario, no header; [`write_results`] writes one with a `#`
+//!   row per scenario, no header; [`export`] writes one with a `#`
 //!   comment naming its columns, which `np.loadtxt` skips.
 //!
 //! Written by hand: SALib's formats are a few lines of numbers, and no
 //! crate reads them.
 
-use std::io::Write;
 use std::path::Path;
 
 use crate::error::{Error, Result};
 use crate::sampling::space::Space;
+use crate::sensitivity::design::{Block, saltelli_blocks};
+use crate::sensitivity::samples::{OK_STATUS, STATUS_COLUMN, find};
 
 /// The largest SALib file read (a sample or result file): 256 MiB of text,
 /// some 15 million numbers, held as text cells while they are checked.
@@ -171,6 +172,18 @@ impl Problem {
         }
         p.check()?;
         Ok(p)
+    }
+
+    /// SALib's D: the groups, or the factors when there are none.
+    pub fn group_count(&self) -> usize {
+        match &self.groups {
+            Some(g) => g
+                .iter()
+                .enumerate()
+                .filter(|(i, x)| !g[..*i].contains(x))
+                .count(),
+            None => self.names.len(),
+        }
     }
 
     fn set_groups(&mut self, groups: Vec<String>) {
@@ -383,13 +396,13 @@ fn all_numbers(cells: &[String]) -> bool {
 /// a header (a `chairsim run --design` scenarios.csv, whose `index` and
 /// factor columns are dropped) or a headerless SALib result file, whose
 /// columns are named by their position from 0 (`-c 0` in SALib).
-pub struct Results {
-    pub header: Vec<String>,
-    pub rows: Vec<Vec<String>>,
+struct Results {
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
 }
 
 /// Reads a result file (see [`Results`]), dropping the columns in `inputs`.
-pub fn read_results(path: &Path, inputs: &[String]) -> Result<Results> {
+fn read_results(path: &Path, inputs: &[String]) -> Result<Results> {
     let rows = read_csv_or_text(path)?;
     let (header, body) = if all_numbers(&rows[0]) {
         (
@@ -455,117 +468,185 @@ pub enum Layout {
     Points,
 }
 
-/// A SALib sample file with its results as a chairsim sample file's text
-/// (the layout columns, the factors, the results), for the readers of
-/// [`crate::sensitivity::samples`], which check the layout.
-/// `rows` are the sample file `file`'s ([`read_rows`]).
-pub fn sample_table(
-    problem: &Problem,
-    file: &str,
-    rows: &[Vec<String>],
-    results: &Results,
-    layout: Layout,
-) -> Result<Vec<u8>> {
-    let file = file.to_string();
-    if rows.len() != results.rows.len() {
-        return Err(Error::input(
-            &file,
-            "rows",
-            format!(
-                "{} rows, but the results have {}: one result row per sample row, in order",
-                rows.len(),
-                results.rows.len()
-            ),
-        ));
-    }
-    let d = problem.groups.as_ref().map_or(problem.names.len(), |g| {
-        let mut seen: Vec<&String> = Vec::new();
-        for x in g {
-            if !seen.contains(&x) {
-                seen.push(x);
-            }
-        }
-        seen.len()
-    });
-    let per = match layout {
-        Layout::Saltelli { second_order } => 2 + d * (1 + usize::from(second_order)),
-        Layout::Morris => d + 1,
-        Layout::Points => 1,
-    };
-    if !rows.len().is_multiple_of(per) {
-        return Err(Error::input(
-            &file,
-            "rows",
-            format!(
-                "{} rows is not a whole number of {per}-row units ({layout:?} with {d} groups)",
-                rows.len()
-            ),
-        ));
-    }
-    let labels: Vec<String> = match layout {
-        Layout::Saltelli { second_order } => {
-            let mut l = vec!["A".to_string()];
-            l.extend((1..=d).map(|j| format!("AB{j}")));
-            if second_order {
-                l.extend((1..=d).map(|j| format!("BA{j}")));
-            }
-            l.push("B".to_string());
-            l
-        }
-        _ => Vec::new(),
-    };
-    let lead: &[&str] = match layout {
-        Layout::Saltelli { .. } => &["base_index", "block"],
-        Layout::Morris => &["trajectory", "step"],
-        Layout::Points => &["index"],
-    };
-    let mut out = Vec::with_capacity(rows.len() * 16 * (problem.names.len() + 3));
-    let mut header: Vec<String> = lead.iter().map(|s| s.to_string()).collect();
-    header.extend(problem.names.iter().cloned());
-    header.extend(results.header.iter().cloned());
-    let mut w = csv::Writer::from_writer(&mut out);
-    let csv_err = |e: csv::Error| Error::input(&file, "rows", e.to_string());
-    w.write_record(&header).map_err(csv_err)?;
-    for (i, (row, res)) in rows.iter().zip(&results.rows).enumerate() {
-        let (unit, k) = (i / per, i % per);
-        let lead: Vec<String> = match layout {
-            Layout::Saltelli { .. } => vec![unit.to_string(), labels[k].clone()],
-            Layout::Morris => vec![unit.to_string(), k.to_string()],
-            Layout::Points => vec![i.to_string()],
-        };
-        w.write_record(lead.iter().chain(row).chain(res))
-            .map_err(csv_err)?;
-    }
-    w.flush()
-        .map_err(|e| Error::input(&file, "rows", e.to_string()))?;
-    drop(w);
-    Ok(out)
+/// A SALib sample file with its results, row for row.
+pub struct Samples {
+    problem: Problem,
+    /// The sample file, for messages.
+    file: String,
+    rows: Vec<Vec<String>>,
+    results: Results,
 }
 
-/// Writes `columns` of a results table as SALib's `analyze -Y` reads them:
-/// one row per scenario, space-separated, a `#` comment line first naming
-/// the columns (`np.loadtxt` skips it). Booleans are 1/0; a missing value,
-/// or any output of a scenario whose status is not ok, is `nan`, which SALib
-/// carries into its indices: chairsim's own `sa analyze` drops such units.
-pub fn write_results<W: Write + ?Sized>(
-    w: &mut W,
-    columns: &[String],
-    rows: impl Iterator<Item = Vec<String>>,
-) -> std::io::Result<()> {
-    writeln!(w, "# {}", columns.join(" "))?;
-    for row in rows {
-        let cells: Vec<String> = row
+impl Samples {
+    /// Reads the sample file `x` (one column per factor of `problem`) and
+    /// its result file (see [`Samples::table`]); they must have as many
+    /// rows.
+    pub fn read(problem: Problem, x: &Path, results: &Path) -> Result<Samples> {
+        let rows = read_rows(x, Some(problem.names.len()))?;
+        let results = read_results(results, &problem.names)?;
+        let file = x.display().to_string();
+        if rows.len() != results.rows.len() {
+            return Err(Error::input(
+                &file,
+                "rows",
+                format!(
+                    "{} rows, but the results have {}: one result row per sample row, in order",
+                    rows.len(),
+                    results.rows.len()
+                ),
+            ));
+        }
+        Ok(Samples {
+            problem,
+            file,
+            rows,
+            results,
+        })
+    }
+
+    /// Scenarios (rows).
+    pub fn rows(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// SALib's D ([`Problem::group_count`]).
+    pub fn groups(&self) -> usize {
+        self.problem.group_count()
+    }
+
+    /// The rows of one unit of `layout`: a base row's blocks, a trajectory.
+    pub fn unit_rows(&self, layout: Layout) -> usize {
+        let d = self.groups();
+        match layout {
+            Layout::Saltelli { second_order } => saltelli_blocks(d, second_order).len(),
+            Layout::Morris => d + 1,
+            Layout::Points => 1,
+        }
+    }
+
+    /// The file as a chairsim sample file's text in `layout` (the layout
+    /// columns, the factors, the results), for the readers of
+    /// [`crate::sensitivity::samples`], which check the layout. A result
+    /// file's columns are those of [`Samples::read`]'s: a CSV with a header
+    /// (a `chairsim run --design` scenarios.csv, whose `index` and factor
+    /// columns are dropped) or a headerless SALib result file, whose columns
+    /// are named by their position from 0 (`-c 0` in SALib).
+    pub fn table(&self, layout: Layout) -> Result<Vec<u8>> {
+        let per = self.unit_rows(layout);
+        let rows = &self.rows;
+        if !rows.len().is_multiple_of(per) {
+            return Err(Error::input(
+                &self.file,
+                "rows",
+                format!(
+                    "{} rows is not a whole number of {per}-row units ({layout:?} with {} groups)",
+                    rows.len(),
+                    self.groups()
+                ),
+            ));
+        }
+        let labels: Vec<String> = match layout {
+            Layout::Saltelli { second_order } => saltelli_blocks(self.groups(), second_order)
+                .into_iter()
+                .map(Block::label)
+                .collect(),
+            _ => Vec::new(),
+        };
+        let lead: &[&str] = match layout {
+            Layout::Saltelli { .. } => &["base_index", "block"],
+            Layout::Morris => &["trajectory", "step"],
+            Layout::Points => &["index"],
+        };
+        let mut out = Vec::with_capacity(rows.len() * 16 * (self.problem.names.len() + 3));
+        let mut w = csv::Writer::from_writer(&mut out);
+        let csv_err = |e: csv::Error| Error::input(&self.file, "rows", e.to_string());
+        let header = lead
             .iter()
-            .map(|c| match c.as_str() {
-                "true" => "1".to_string(),
-                "false" => "0".to_string(),
-                "" => "nan".to_string(),
-                other => other.to_string(),
+            .map(|s| s.to_string())
+            .chain(self.problem.names.iter().cloned())
+            .chain(self.results.header.iter().cloned());
+        w.write_record(header).map_err(csv_err)?;
+        for (i, (row, res)) in rows.iter().zip(&self.results.rows).enumerate() {
+            let (unit, k) = (i / per, i % per);
+            let lead: Vec<String> = match layout {
+                Layout::Saltelli { .. } => vec![unit.to_string(), labels[k].clone()],
+                Layout::Morris => vec![unit.to_string(), k.to_string()],
+                Layout::Points => vec![i.to_string()],
+            };
+            w.write_record(lead.iter().chain(row).chain(res))
+                .map_err(csv_err)?;
+        }
+        w.flush()
+            .map_err(|e| Error::input(&self.file, "rows", e.to_string()))?;
+        drop(w);
+        Ok(out)
+    }
+}
+
+/// What [`export`] made.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Exported {
+    /// The result file's text.
+    pub text: String,
+    pub rows: u64,
+    /// Rows whose status is not ok, written as nan whole.
+    pub not_ok: u64,
+    /// Missing values of ok rows, written as nan.
+    pub missing: u64,
+}
+
+/// `columns` of a results CSV (with a header: a run's scenarios.csv) as
+/// SALib's `analyze -Y` reads them: one row per
+/// scenario, space-separated, a `#` comment line first naming the columns
+/// (`np.loadtxt` skips it). Booleans are 1/0; a missing value, and every
+/// output of a scenario whose status is not ok, is `nan`, which SALib
+/// carries into its indices (chairsim's own `sa analyze` drops such units).
+pub fn export(scenarios: &Path, columns: &[String]) -> Result<Exported> {
+    let bytes = read_bounded(scenarios)?;
+    let csv_err = |e: csv::Error| Error::Csv {
+        path: scenarios.to_path_buf(),
+        source: e,
+    };
+    let mut r = csv::ReaderBuilder::new().from_reader(&bytes[..]);
+    let head: Vec<String> = r
+        .headers()
+        .map_err(csv_err)?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    let cols = columns
+        .iter()
+        .map(|c| find(scenarios, &head, c, "--column names an output column"))
+        .collect::<Result<Vec<usize>>>()?;
+    let status = head.iter().position(|h| h == STATUS_COLUMN);
+    let mut done = Exported {
+        text: format!("# {}\n", columns.join(" ")),
+        rows: 0,
+        not_ok: 0,
+        missing: 0,
+    };
+    for rec in r.records() {
+        let rec = rec.map_err(csv_err)?;
+        let ok = status.is_none_or(|s| rec.get(s) == Some(OK_STATUS));
+        done.rows += 1;
+        done.not_ok += u64::from(!ok);
+        let cells: Vec<&str> = cols
+            .iter()
+            .map(|&c| match rec.get(c).unwrap_or("") {
+                _ if !ok => "nan",
+                "" => {
+                    done.missing += 1;
+                    "nan"
+                }
+                "true" => "1",
+                "false" => "0",
+                v => v,
             })
             .collect();
-        writeln!(w, "{}", cells.join(" "))?;
+        done.text.push_str(&cells.join(" "));
+        done.text.push('\n');
     }
-    Ok(())
+    Ok(done)
 }
 
 #[cfg(test)]
@@ -685,46 +766,35 @@ mod tests {
         let y = dir.path().join("y.txt");
         std::fs::write(&y, "0.5\n0.7\n0.9\n1.1\n").unwrap();
         let p = Problem::from_param_text("p.txt", "a 0 10\nb 0 10\n").unwrap();
-        let results = read_results(&y, &p.names).unwrap();
-        assert_eq!(results.header, ["0"]);
-        let rows = read_rows(&x, Some(2)).unwrap();
-        let table = sample_table(
-            &p,
-            "x.txt",
-            &rows,
-            &results,
-            Layout::Saltelli {
+        let samples = Samples::read(p, &x, &y).unwrap();
+        assert_eq!(samples.results.header, ["0"]);
+        let table = samples
+            .table(Layout::Saltelli {
                 second_order: false,
-            },
-        )
-        .unwrap();
+            })
+            .unwrap();
         assert_eq!(
             String::from_utf8(table).unwrap(),
             "base_index,block,a,b,0\n0,A,1,2,0.5\n0,AB1,9,2,0.7\n0,AB2,1,8,0.9\n0,B,9,8,1.1\n"
         );
-        let e = sample_table(
-            &p,
-            "x.txt",
-            &rows,
-            &results,
-            Layout::Saltelli { second_order: true },
-        )
-        .unwrap_err()
-        .to_string();
+        let e = samples
+            .table(Layout::Saltelli { second_order: true })
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("not a whole number of 6-row units"), "{e}");
     }
 
     #[test]
     fn writes_what_np_loadtxt_reads() {
-        let mut out = Vec::new();
-        let rows = vec![
-            vec!["0.25".to_string(), "true".to_string()],
-            vec!["".to_string(), "false".to_string()],
-        ];
-        write_results(&mut out, &["y".into(), "contact".into()], rows.into_iter()).unwrap();
-        assert_eq!(
-            String::from_utf8(out).unwrap(),
-            "# y contact\n0.25 1\nnan 0\n"
-        );
+        let dir = tempfile::tempdir().unwrap();
+        let csv = dir.path().join("scenarios.csv");
+        std::fs::write(
+            &csv,
+            "index,y,contact,status\n0,0.25,true,ok\n1,,false,ok\n",
+        )
+        .unwrap();
+        let out = export(&csv, &["y".into(), "contact".into()]).unwrap();
+        assert_eq!(out.text, "# y contact\n0.25 1\nnan 0\n");
+        assert_eq!((out.rows, out.not_ok, out.missing), (2, 0, 1));
     }
 }

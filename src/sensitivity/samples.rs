@@ -253,7 +253,7 @@ fn headers(path: &Path, r: &mut Reader) -> Result<Vec<String>> {
     Ok(head)
 }
 
-fn find(path: &Path, head: &[String], name: &str, what: &str) -> Result<usize> {
+pub(crate) fn find(path: &Path, head: &[String], name: &str, what: &str) -> Result<usize> {
     head.iter().position(|h| h == name).ok_or_else(|| {
         let hint = match head.iter().find(|h| h.eq_ignore_ascii_case(name)) {
             Some(h) => format!("; did you mean `{h}`?"),
