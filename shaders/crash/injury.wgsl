@@ -1,7 +1,7 @@
 // Twin of src/models/crash/injury.rs: streaming HIC15, HIC36, 3 ms clip and peak of the
 // resultant head acceleration, fed one 0.5 ms bin average at a time. Same
-// layout as HeadInjury<f32> (checked by tests/suite/gpu.rs), same loop, same
-// rounding order.
+// layout as HeadInjury<f32> (checked by tests/suite/gpu.rs), the same sums in
+// the same rounding order, and so the same maxima.
 
 const INJURY_BIN_S: f32 = 0.0005;
 const HIC15_BINS: u32 = 30u;
@@ -16,6 +16,8 @@ struct HeadInjury {
     hic36: f32,
     clip3ms_g: f32,
     peak_g: f32,
+    // At least the largest value in ring, g.
+    ring_bound_g: f32,
     head: u32,
     bins: u32,
 }
@@ -31,7 +33,14 @@ fn max_nan(m: f32, x: f32) -> f32 {
     return select(m, x, x > m || is_nan(x));
 }
 
-// HeadInjury::push_bin. The state lives in the kernel's private `injury`.
+// HeadInjury::push_bin, searching every window at every bin: the Rust
+// twin's two prunings (windows longer than the bins pushed, and the whole
+// search while the ring's bound cannot win) leave the maxima bit for bit as
+// they are, and here made the kernel slower on lavapipe (a loop of runtime
+// length and a branch that differs between scenarios, for a search that is
+// a few per cent of the step: docs/performance.md). `ring_bound_g` is kept
+// as the Rust twin keeps it after a search: the largest bin in the ring.
+// The state lives in the kernel's private `injury`.
 fn push_bin(mean_accel_g: f32) {
     let n = INJURY_RING_LEN;
     let head = select(injury.head + 1u, 0u, injury.head >= n - 1u);
@@ -43,6 +52,7 @@ fn push_bin(mean_accel_g: f32) {
     let bin = INJURY_BIN_S;
     var sum = 0.0;
     var low = mean_accel_g;
+    var ring_max = 0.0;
     var h15 = 0.0;
     var h36 = 0.0;
     var i = head;
@@ -50,6 +60,7 @@ fn push_bin(mean_accel_g: f32) {
     while j <= HIC36_BINS {
         let a = injury.ring[i];
         sum = sum + a;
+        ring_max = max_nan(ring_max, a);
         if j <= CLIP_BINS && (a < low || is_nan(a)) {
             low = a;
         }
@@ -66,6 +77,7 @@ fn push_bin(mean_accel_g: f32) {
         i = select(i - 1u, n - 1u, i == 0u);
         j += 1u;
     }
+    injury.ring_bound_g = ring_max;
     injury.hic15 = max_nan(injury.hic15, h15);
     injury.hic36 = max_nan(injury.hic36, h36);
     injury.clip3ms_g = max_nan(injury.clip3ms_g, low);

@@ -20,9 +20,9 @@ struct CrashGlobals {
 // `chairsim::gpu::CrashProgress`, checked by tests/suite/gpu.rs).
 struct CrashProgress {
     state: CrashState,
+    // With the state, an even number of words: Tracker (8-aligned)
+    // follows with no padding, as in the Rust mirror.
     injury: HeadInjury,
-    // Explicit, so the Rust mirror's offsets match (Tracker is 8-aligned).
-    pad: u32,
     tracker: Tracker,
     run: Run,
 }

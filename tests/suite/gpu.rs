@@ -154,7 +154,6 @@ fn crash_state_and_globals_mirror_the_rust_layout() {
     let progress = vec![
         ("state", offset_of!(CrashProgress, state)),
         ("injury", offset_of!(CrashProgress, injury)),
-        ("pad", offset_of!(CrashProgress, pad)),
         ("tracker", offset_of!(CrashProgress, tracker)),
         ("run", offset_of!(CrashProgress, run)),
     ];

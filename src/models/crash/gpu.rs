@@ -39,11 +39,9 @@ pub const TRACKER_WORDS: usize = 56;
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct CrashProgress {
     pub state: CrashState<f32>,
+    /// With the state, an even number of words, so the 8-byte aligned
+    /// `Tracker` (its points are `vec2`s) follows with no padding.
     pub injury: HeadInjury<f32>,
-    /// The WGSL `Tracker` is 8-byte aligned (its points are `vec2`s): this
-    /// word puts it at the same offset after a state and head-injury record
-    /// of an odd number of words.
-    pub pad: u32,
     pub tracker: [u32; TRACKER_WORDS],
     pub run: Run,
 }

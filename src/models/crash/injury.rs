@@ -34,7 +34,7 @@ pub const INJURY_RING_LEN: usize = HIC36_BINS;
 
 /// Running head-injury metrics of one scenario.
 ///
-/// Layout (mirrored in WGSL): 72 bin averages, four maxima, all `T`, then two
+/// Layout (mirrored in WGSL): 72 bin averages, four maxima and a bound, all `T`, then two
 /// `u32` (ring position and bin count). For f32 and f64 alike the total is a
 /// multiple of the alignment, so there is no padding (checked by a test).
 #[repr(C)]
@@ -52,6 +52,10 @@ pub struct HeadInjury<T> {
     clip3ms_g: T,
     /// Maximum bin-average acceleration, g.
     peak_g: T,
+    /// At least the largest value in `ring`, g (the largest when the windows
+    /// were last searched, or any bin pushed since): bounds every window's
+    /// HIC from above, so a search that cannot win is skipped.
+    ring_bound_g: T,
     /// Index of the newest bin in `ring`.
     head: u32,
     /// Bins pushed (saturating).
@@ -80,6 +84,7 @@ impl<T: Lane> HeadInjury<T> {
             hic36: T::zero(),
             clip3ms_g: T::zero(),
             peak_g: T::zero(),
+            ring_bound_g: T::zero(),
             head: 0,
             bins: 0,
         }
@@ -93,6 +98,23 @@ impl<T: Lane> HeadInjury<T> {
     /// HIC = (j·bin)·avg^2.5 when avg > 0; the maxima over j ≤ 30 and j ≤ 72
     /// update HIC15 and HIC36. Every window ends at some bin, so the running
     /// maxima are the maxima over all grid windows of the run.
+    ///
+    /// Two kinds of window cannot raise a maximum, and are not evaluated
+    /// (the window search was a third of a short run's time, and the one
+    /// loop of the GPU step that reads an array at a runtime index):
+    ///
+    /// * windows longer than the bins pushed so far: they add only the
+    ///   zeros the ring starts with, so their integral is the same and
+    ///   HIC = bin·(Σ a)^2.5 / j^1.5 falls with j;
+    /// * every window, while 72 bins of the ring's largest value could not
+    ///   reach the HIC36 so far, nor 30 of them the HIC15 (`ring_bound_g`
+    ///   bounds that value from above; the test keeps a 1 % margin, far above
+    ///   the rounding of either precision, and needs the bound ≥ 1e-6 g, so
+    ///   nothing it compares is subnormal).
+    ///
+    /// So the maxima are bit for bit those of evaluating all 72 windows at
+    /// every bin (`pruned_search_equals_exhaustive_search` checks it), unless
+    /// the acceleration is below about 1e-19 g, where every HIC underflows.
     ///
     /// 3 ms clip: the running maximum of min(last 6 bins), i.e. the highest
     /// level the acceleration stayed at or above for a continuous 3 ms.
@@ -109,19 +131,40 @@ impl<T: Lane> HeadInjury<T> {
         self.bins = self.bins.saturating_add(1);
         self.peak_g = max_nan(self.peak_g, mean_accel_g);
 
-        let bin = T::of(INJURY_BIN_S);
-        let mut sum = T::zero();
+        // The clip: the newest six bins (zeros before the first).
         let mut low = mean_accel_g;
+        let mut i = head;
+        for _ in 1..CLIP_BINS {
+            i = if i == 0 { n - 1 } else { i - 1 };
+            let a = self.ring[i as usize];
+            low = T::select(a.lt(low) | a.is_nan(), a, low);
+        }
+        self.clip3ms_g = max_nan(self.clip3ms_g, low);
+
+        // No window can win while the ring's bound could not (see above).
+        let bin = T::of(INJURY_BIN_S);
+        let bound = max_nan(self.ring_bound_g, mean_accel_g);
+        let reach = bound * bound * bound.sqrt() * T::of(1.01 * INJURY_BIN_S);
+        let hopeless = bound.le(T::zero())
+            | (bound.ge(T::of(1e-6))
+                & (reach * T::of(HIC36_BINS as f64)).le(self.hic36)
+                & (reach * T::of(HIC15_BINS as f64)).le(self.hic15));
+        if hopeless.all() {
+            self.ring_bound_g = bound;
+            return;
+        }
+
+        let windows = self.bins.min(HIC36_BINS as u32) as usize;
+        let mut sum = T::zero();
+        let mut ring_max = T::zero();
         let mut h15 = T::zero();
         let mut h36 = T::zero();
         let mut i = head;
         let mut j = 1usize;
-        while j <= HIC36_BINS {
+        while j <= windows {
             let a = self.ring[i as usize];
             sum = sum + a;
-            if j <= CLIP_BINS {
-                low = T::select(a.lt(low) | a.is_nan(), a, low);
-            }
+            ring_max = max_nan(ring_max, a);
             let width = T::of(j as f64);
             let avg = sum / width;
             // NaN passes too, so a non-finite input propagates.
@@ -138,9 +181,10 @@ impl<T: Lane> HeadInjury<T> {
             i = if i == 0 { n - 1 } else { i - 1 };
             j += 1;
         }
+        // The bins not read are the ring's initial zeros.
+        self.ring_bound_g = ring_max;
         self.hic15 = max_nan(self.hic15, h15);
         self.hic36 = max_nan(self.hic36, h36);
-        self.clip3ms_g = max_nan(self.clip3ms_g, low);
     }
 
     /// HIC over windows up to 15 ms so far.
@@ -169,8 +213,8 @@ impl<T: Lane> HeadInjury<T> {
     }
 }
 
-// SAFETY: `#[repr(C)]`; fields are `T` and `u32`, both Pod; 76 `T` followed by
-// two `u32` leave no padding for T = f32 (align 4) or f64 (76·8 + 8 is a
+// SAFETY: `#[repr(C)]`; fields are `T` and `u32`, both Pod; 77 `T` followed by
+// two `u32` leave no padding for T = f32 (align 4) or f64 (77·8 + 8 is a
 // multiple of 8) — `layout_has_no_padding` checks the sizes. Any bit pattern
 // is a valid value (the ring index is only used modulo-checked: `push_bin`
 // wraps any `head` ≥ 72 to 0 before indexing).
@@ -324,16 +368,129 @@ mod tests {
         assert!(h.clip3ms_g().is_nan() && h.peak_g().is_nan());
     }
 
+    /// The search before it was pruned: every window of 1..=72 bins at
+    /// every bin. Returns (HIC15, HIC36) after each bin.
+    fn exhaustive<T: Real>(bins: &[f64]) -> Vec<(T, T)> {
+        let mut ring = [T::zero(); INJURY_RING_LEN];
+        let (mut hic15, mut hic36) = (T::zero(), T::zero());
+        let bin = T::of(INJURY_BIN_S);
+        let mut out = Vec::new();
+        for (k, &x) in bins.iter().enumerate() {
+            ring[k % INJURY_RING_LEN] = T::of(x);
+            let (mut sum, mut h15, mut h36) = (T::zero(), T::zero(), T::zero());
+            for j in 1..=HIC36_BINS {
+                sum = sum + ring[(k + INJURY_RING_LEN * 2 - (j - 1)) % INJURY_RING_LEN];
+                let width = T::of(j as f64);
+                let avg = sum / width;
+                if avg.gt(T::zero()) | avg.is_nan() {
+                    let hic = width * bin * avg * avg * avg.sqrt();
+                    if j <= HIC15_BINS {
+                        h15 = max_nan(h15, hic);
+                    }
+                    h36 = max_nan(h36, hic);
+                }
+            }
+            hic15 = max_nan(hic15, h15);
+            hic36 = max_nan(hic36, h36);
+            out.push((hic15, hic36));
+        }
+        out
+    }
+
+    /// Pulses that exercise both prunings: short runs, peaks that leave the
+    /// ring, plateaus (where the bound sits within 1 % of the maximum), a
+    /// second peak above the first, exact zeros, noise and a NaN.
+    fn pruning_cases() -> Vec<Vec<f64>> {
+        let mut cases = vec![vec![3.0], vec![0.0, 0.0, 7.5], vec![40.0; 150]];
+        let mut two_peaks = half_sine_bins(60.0, 0.010);
+        two_peaks.extend(vec![0.5; 100]);
+        two_peaks.extend(half_sine_bins(90.0, 0.004));
+        two_peaks.extend(vec![0.0; 80]);
+        two_peaks.extend(half_sine_bins(30.0, 0.050));
+        cases.push(two_peaks);
+        // A decaying, noisy tail: the head at rest after a blow.
+        let mut state = 12345u64;
+        let mut noisy = half_sine_bins(120.0, 0.008);
+        for k in 0..600 {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let noise = (state >> 40) as f64 / (1u64 << 24) as f64;
+            noisy.push(80.0 * (-(k as f64) / 40.0).exp() + 2.0 * noise);
+        }
+        cases.push(noisy);
+        let mut with_nan = vec![10.0; 100];
+        with_nan.push(f64::NAN);
+        with_nan.extend(vec![1.0; 100]);
+        cases.push(with_nan);
+        cases
+    }
+
+    fn pruned_equals_exhaustive<T: Real>() {
+        for bins in pruning_cases() {
+            let want = exhaustive::<T>(&bins);
+            let mut h = HeadInjury::<T>::new();
+            for (k, &x) in bins.iter().enumerate() {
+                h.push_bin(T::of(x));
+                let ring_max = h.ring.iter().fold(T::zero(), |m, &a| max_nan(m, a));
+                // A NaN bound passes: it stops every skip.
+                let (bound, ring_max) = (h.ring_bound_g.f64(), ring_max.f64());
+                assert!(
+                    bound >= ring_max || bound.is_nan(),
+                    "bin {k}: bound {bound} below the ring's {ring_max}"
+                );
+                let (h15, h36) = want[k];
+                let same = |a: T, b: T| a.f64().to_bits() == b.f64().to_bits();
+                assert!(
+                    same(h.hic15(), h15) && same(h.hic36(), h36),
+                    "bin {k} of {}: pruned ({}, {}), exhaustive ({}, {})",
+                    bins.len(),
+                    h.hic15().f64(),
+                    h.hic36().f64(),
+                    h15.f64(),
+                    h36.f64()
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn pruned_search_equals_exhaustive_search() {
+        pruned_equals_exhaustive::<f64>();
+        pruned_equals_exhaustive::<f32>();
+    }
+
+    #[test]
+    fn a_quiet_tail_skips_the_search() {
+        // Once the blow has left the ring, 72 bins of the tail's level are
+        // far below the HIC36, so the windows are no longer searched: the
+        // bound stays where the last search left it, above every bin of
+        // the tail (a search would have lowered it to 3 g), and a bin above
+        // it still raises it.
+        let mut bins = half_sine_bins(100.0, 0.010);
+        bins.extend(vec![2.0; 200]);
+        bins.push(3.0);
+        bins.extend(vec![2.0; 100]);
+        let mut h = HeadInjury::<f64>::new();
+        for &x in &bins {
+            h.push_bin(x);
+        }
+        assert!(h.ring_bound_g > 3.0, "the search ran in the tail");
+        let above = h.ring_bound_g * 1.5;
+        h.push_bin(above);
+        assert_eq!(h.ring_bound_g, above);
+    }
+
     #[test]
     fn layout_has_no_padding() {
         use std::mem::size_of;
         assert_eq!(
             size_of::<HeadInjury<f32>>(),
-            (INJURY_RING_LEN + 4) * 4 + 2 * 4
+            (INJURY_RING_LEN + 5) * 4 + 2 * 4
         );
         assert_eq!(
             size_of::<HeadInjury<f64>>(),
-            (INJURY_RING_LEN + 4) * 8 + 2 * 4
+            (INJURY_RING_LEN + 5) * 8 + 2 * 4
         );
         let z: HeadInjury<f32> = bytemuck::Zeroable::zeroed();
         assert_eq!(bytemuck::bytes_of(&z).len(), size_of::<HeadInjury<f32>>());
