@@ -844,11 +844,6 @@ fn run_lanes<S: Real, const L: usize>(
                 live[l] = false;
             }
         }
-        // Every lane's outcome is written: the steps left to the longest
-        // run's limit would change none of them.
-        if !live[..used].contains(&true) {
-            break;
-        }
     }
     out
 }
