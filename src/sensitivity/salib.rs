@@ -28,7 +28,9 @@ use std::path::Path;
 use crate::error::{Error, Result};
 use crate::sampling::space::Space;
 use crate::sensitivity::design::{Block, saltelli_blocks};
-use crate::sensitivity::samples::{OK_STATUS, STATUS_COLUMN, find};
+use crate::sensitivity::samples::{
+    OK_STATUS, STATUS_COLUMN, SampleFile, csv_error, csv_reader, find, headers,
+};
 
 /// The largest SALib file read (a sample or result file): 256 MiB of text,
 /// some 15 million numbers, held as text cells while they are checked.
@@ -602,18 +604,10 @@ pub struct Exported {
 /// output of a scenario whose status is not ok, is `nan`, which SALib
 /// carries into its indices (chairsim's own `sa analyze` drops such units).
 pub fn export(scenarios: &Path, columns: &[String]) -> Result<Exported> {
-    let bytes = read_bounded(scenarios)?;
-    let csv_err = |e: csv::Error| Error::Csv {
-        path: scenarios.to_path_buf(),
-        source: e,
-    };
-    let mut r = csv::ReaderBuilder::new().from_reader(&bytes[..]);
-    let head: Vec<String> = r
-        .headers()
-        .map_err(csv_err)?
-        .iter()
-        .map(str::to_string)
-        .collect();
+    // Streamed by the sample files' reader: a results file has no size
+    // bound, and a column named twice is refused, as by every reader.
+    let mut r = csv_reader(SampleFile::on_disk(scenarios))?;
+    let head = headers(scenarios, &mut r)?;
     let cols = columns
         .iter()
         .map(|c| find(scenarios, &head, c, "--column names an output column"))
@@ -626,7 +620,7 @@ pub fn export(scenarios: &Path, columns: &[String]) -> Result<Exported> {
         missing: 0,
     };
     for rec in r.records() {
-        let rec = rec.map_err(csv_err)?;
+        let rec = rec.map_err(|e| csv_error(scenarios, e))?;
         let ok = status.is_none_or(|s| rec.get(s) == Some(OK_STATUS));
         done.rows += 1;
         done.not_ok += u64::from(!ok);
@@ -795,6 +789,10 @@ mod tests {
         .unwrap();
         let out = export(&csv, &["y".into(), "contact".into()]).unwrap();
         assert_eq!(out.text, "# y contact\n0.25 1\nnan 0\n");
+        // A column named twice is refused, not read from its first copy.
+        std::fs::write(&csv, "index,y,y,status\n0,0.25,0.5,ok\n").unwrap();
+        let e = export(&csv, &["y".into()]).unwrap_err().to_string();
+        assert!(e.contains("names this column twice"), "{e}");
         assert_eq!((out.rows, out.not_ok, out.missing), (2, 0, 1));
     }
 }

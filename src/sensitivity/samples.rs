@@ -212,9 +212,9 @@ impl<'a> SampleFile<'a> {
     }
 }
 
-type Reader = csv::Reader<Box<dyn std::io::Read>>;
+pub(crate) type Reader = csv::Reader<Box<dyn std::io::Read>>;
 
-fn csv_reader(file: SampleFile<'_>) -> Result<Reader> {
+pub(crate) fn csv_reader(file: SampleFile<'_>) -> Result<Reader> {
     let source: Box<dyn std::io::Read> = match file.text {
         Some(text) => Box::new(std::io::Cursor::new(text)),
         None => {
@@ -228,7 +228,7 @@ fn csv_reader(file: SampleFile<'_>) -> Result<Reader> {
         .from_reader(source))
 }
 
-fn csv_error(path: &Path, e: csv::Error) -> Error {
+pub(crate) fn csv_error(path: &Path, e: csv::Error) -> Error {
     if let csv::ErrorKind::Io(_) = e.kind() {
         let csv::ErrorKind::Io(io) = e.into_kind() else {
             unreachable!()
@@ -243,7 +243,7 @@ fn csv_error(path: &Path, e: csv::Error) -> Error {
 
 /// The header's column names; a name given twice is refused, since every
 /// column is looked up by name and the second would be silently ignored.
-fn headers(path: &Path, r: &mut Reader) -> Result<Vec<String>> {
+pub(crate) fn headers(path: &Path, r: &mut Reader) -> Result<Vec<String>> {
     let h = r.byte_headers().map_err(|e| csv_error(path, e))?;
     let head: Vec<String> = h
         .iter()
