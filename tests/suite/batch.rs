@@ -91,6 +91,22 @@ fn mixed_batches_split_by_shape_and_model_and_stop_lane_by_lane() {
     list.push(params(&[("pulse_peak_g", 1e4), ("pulse_delta_v_mps", 0.0)]));
     list.push(params(&[("pulse_peak_g", f64::NAN)]));
     list.push(params(&[("dt_ms", 0.05), ("sim_duration_ms", 60.0)]));
+    // No settling: the trackers start before the first step, in a batch of
+    // their own (lanes of different lengths, one with no tracked step, one
+    // that blows up).
+    for (duration_ms, peak_g) in [
+        (1.0, 15.0),
+        (0.0, 15.0),
+        (120.0, 15.0),
+        (60.0, 1e4),
+        (250.0, 9.0),
+    ] {
+        list.push(params(&[
+            ("settle_ms", 0.0),
+            ("sim_duration_ms", duration_ms),
+            ("pulse_peak_g", peak_g),
+        ]));
+    }
 
     let tables = Tables::default();
     let ones: Vec<_> = list.iter().map(|p| simulate(p, &tables)).collect();

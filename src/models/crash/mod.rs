@@ -780,21 +780,41 @@ fn run_lanes<S: Real, const L: usize>(
     let mut trig = Trig::of(&st);
     let mut out = [CrashOutcome::default(); L];
     let settle = wide.settle_steps;
-    if settle == 0 {
-        // No step runs before the trackers start: rare enough (settling is
-        // what makes the pulse start from rest) to run lane by lane.
-        for l in 0..used {
-            out[l] = run_setup(setups[l], tables, 0, &mut |_, _, _| {});
-        }
-        return out;
-    }
-    let mut tracker: Option<Tracker<Lanes<S, L>>> = None;
     let mut live = [false; L];
     let mut status = [STATUS_OK; L];
+    // The pulse onset, after the last settling step: `run_setup`'s tracker
+    // and health check; returns the tracker and the steps it will track.
+    let onset = |st: &CrashState<Lanes<S, L>>,
+                 trig: &Trig<Lanes<S, L>>,
+                 out: &mut [CrashOutcome<S>; L],
+                 status: &mut [u32; L],
+                 live: &mut [bool; L]| {
+        let started = Tracker::new(&wide, st, trig, tables);
+        let mut steps = 0;
+        for l in 0..used {
+            let sl = st.lane(l);
+            status[l] = state_status(&sl);
+            if status[l] != STATUS_OK || setups[l].sim_steps == 0 {
+                // `run_setup`'s loop body never runs for this lane.
+                out[l] = started.outcome(&wide, st, l, status[l].max(state_status(&sl)));
+            } else {
+                live[l] = true;
+                steps = steps.max(setups[l].sim_steps);
+            }
+        }
+        (started, steps)
+    };
+    let mut tracker: Option<Tracker<Lanes<S, L>>> = None;
+    let mut end = settle;
+    if settle == 0 {
+        // No settling: the trackers start before the first step.
+        let (started, steps) = onset(&st, &trig, &mut out, &mut status, &mut live);
+        tracker = Some(started);
+        end = steps;
+    }
     // Settling and the tracked steps in one loop: one copy of the step in
     // the compiled code (two took twice the compile time for a few per
     // cent, the report work settling does not need).
-    let mut end = settle;
     let mut i = 0;
     while i < end {
         let rep = TrackedReport::of(&step_at(&wide, &mut st, tables, &trig));
@@ -804,20 +824,7 @@ fn run_lanes<S: Real, const L: usize>(
             continue;
         }
         let Some(tracker) = tracker.as_mut() else {
-            // The pulse onset: `run_setup`'s tracker and health check.
-            let started = Tracker::new(&wide, &st, &trig, tables);
-            let mut steps = 0;
-            for l in 0..used {
-                let sl = st.lane(l);
-                status[l] = state_status(&sl);
-                if status[l] != STATUS_OK || setups[l].sim_steps == 0 {
-                    // `run_setup`'s loop body never runs for this lane.
-                    out[l] = started.outcome(&wide, &st, l, status[l].max(state_status(&sl)));
-                } else {
-                    live[l] = true;
-                    steps = steps.max(setups[l].sim_steps);
-                }
-            }
+            let (started, steps) = onset(&st, &trig, &mut out, &mut status, &mut live);
             end = settle + steps;
             tracker = Some(started);
             continue;
