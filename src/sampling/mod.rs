@@ -158,7 +158,16 @@ pub struct PointSet {
     /// Latin hypercube: the Feistel half width h, the smallest with 4^h ≥ n
     /// (at least 1).
     lhs_half_bits: u32,
+    /// Sobol': the Owen-scramble seeds of the first [`CACHED_SEEDS`]
+    /// dimensions ([`PointSet::sobol_scramble_seed`]), so a point costs one
+    /// Philox block per coordinate (its jitter), not two.
+    scramble_seeds: [u32; CACHED_SEEDS],
 }
+
+/// Dimensions whose Sobol' scramble seed a [`PointSet`] keeps (beyond them
+/// each coordinate derives its seed again): more than the studies vary,
+/// few enough that the set stays small to copy.
+const CACHED_SEEDS: usize = 32;
 
 impl PointSet {
     /// The point set of a study, or why the sampler cannot serve it.
@@ -180,13 +189,17 @@ impl PointSet {
                 max: sampler.max_points(),
             });
         }
+        let philox = Philox::new(seed);
         Ok(Self {
             sampler,
             dims,
             n,
             seed,
-            philox: Philox::new(seed),
+            philox,
             lhs_half_bits: lhs_half_bits(n),
+            scramble_seeds: std::array::from_fn(|d| {
+                philox.at(stream::SOBOL_SCRAMBLE, 0, d as u32)[0]
+            }),
         })
     }
 
@@ -243,7 +256,11 @@ impl PointSet {
             }
             Sampler::Sobol => {
                 let net = sobol_unscrambled(index as u32, d);
-                let scrambled = owen_scramble(net, self.sobol_scramble_seed(d));
+                let seed = match self.scramble_seeds.get(d as usize) {
+                    Some(&seed) => seed,
+                    None => self.sobol_scramble_seed(d),
+                };
+                let scrambled = owen_scramble(net, seed);
                 // The net point is the leading 32 bits; the jitter fills the
                 // 20 bits below, so the point stays in its elementary interval.
                 let jitter = self.philox.at(stream::SOBOL_JITTER, index, d)[0];
@@ -1744,6 +1761,34 @@ mod tests {
                 let k = (sobol_unscrambled(i, d) >> (32 - m)) as usize;
                 assert!(!seen[k], "dimension {} interval {k} twice", d + 1);
                 seen[k] = true;
+            }
+        }
+    }
+
+    #[test]
+    fn sobol_points_use_each_dimensions_own_scramble_seed() {
+        // The first CACHED_SEEDS dimensions read a kept seed, the others
+        // derive it: both must be the point of the definition.
+        let set = PointSet::new(Sampler::Sobol, CACHED_SEEDS as u32 + 8, 64, 17).unwrap();
+        let philox = Philox::new(17);
+        for d in [
+            0,
+            1,
+            CACHED_SEEDS as u32 - 1,
+            CACHED_SEEDS as u32,
+            CACHED_SEEDS as u32 + 7,
+        ] {
+            let seed = philox.at(stream::SOBOL_SCRAMBLE, 0, d)[0];
+            assert_eq!(set.sobol_scramble_seed(d), seed);
+            for index in [0u64, 1, 37, 63] {
+                let net = sobol_unscrambled(index as u32, d);
+                let jitter = philox.at(stream::SOBOL_JITTER, index, d)[0];
+                let expected = u32_to_unit_f64(owen_scramble(net, seed), jitter);
+                assert_eq!(
+                    set.coordinate(index, d).to_bits(),
+                    expected.to_bits(),
+                    "d {d}, index {index}"
+                );
             }
         }
     }
