@@ -192,12 +192,17 @@ impl OutputSpec {
     /// Whether output `j` of `specs` is undefined in the scenario whose
     /// values (in registry order) are `values`: its event did not happen.
     pub fn undefined_in(specs: &[OutputSpec], j: usize, values: &[f64]) -> bool {
-        specs[j].defined_when.is_some_and(|event| {
-            specs
-                .iter()
-                .position(|s| s.name == event)
-                .is_some_and(|e| values[e] == 0.0)
-        })
+        Self::event_index(specs, j).is_some_and(|e| values[e] == 0.0)
+    }
+
+    /// The index in `specs` of the event output whose zero makes output `j`
+    /// undefined ([`OutputSpec::defined_when`]), if it has one: what
+    /// [`OutputSpec::undefined_in`] looks up by name, for callers that
+    /// test many rows to find once.
+    pub fn event_index(specs: &[OutputSpec], j: usize) -> Option<usize> {
+        specs[j]
+            .defined_when
+            .and_then(|event| specs.iter().position(|s| s.name == event))
     }
 
     /// Why `estimator` (a design's: Sobol' indices, Morris elementary

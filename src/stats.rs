@@ -193,18 +193,45 @@ pub const SKETCH_ALPHA: f64 = 1e-3;
 const SKETCH_LN_GAMMA: f64 = 0.002_000_000_666_667_066_6;
 
 /// One sign's logarithmic buckets: the number of values of each bucket key
-/// that has any. Sparse, so no bucket is ever collapsed to bound memory
-/// (a dense store capped at 8192 buckets used to fold everything more than
-/// seven decades below the largest value into one bucket): memory grows
-/// with the distinct keys in use, at most the number of values and at most
-/// the ≈ 727 000 keys of the whole finite f64 range ([`key_range`]).
-/// A `BTreeMap` has one shape per content, so equal contents compare equal
-/// whatever the insertion or merge order.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+/// that has any. No bucket is ever collapsed to bound memory (a dense store
+/// capped at 8192 buckets used to fold everything more than seven decades
+/// below the largest value into one bucket).
+///
+/// Counts live in a dense window of consecutive keys, grown to cover each
+/// new key while the window spans at most [`DENSE_SPAN`] keys (an insert is
+/// an index, not a tree search: the run's summary makes one per output and
+/// scenario), and in a sparse map for the keys beyond it. The window only
+/// grows, so a key once refused lies outside it for good and every key is
+/// in exactly one of the two. Memory is at most `DENSE_SPAN` counts plus
+/// one map entry per distinct key outside the window (at most the number of
+/// values, at most the ≈ 727 000 keys of the finite f64 range,
+/// [`key_range`]). Equality and the saved form are the contents', whatever
+/// the window's place, insertion or merge order.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 #[serde(try_from = "SavedStore", into = "SavedStore")]
 struct BucketStore {
-    buckets: BTreeMap<i64, u64>,
+    /// Key of `dense[0]`.
+    lo: i64,
+    /// Counts of the keys `lo..lo + dense.len()`, zero for a key with none.
+    dense: Vec<u64>,
+    /// Non-zero entries of `dense`.
+    dense_used: usize,
+    /// Counts of the keys outside the window.
+    sparse: BTreeMap<i64, u64>,
 }
+
+/// Most keys in a [`BucketStore`]'s dense window: 64 KiB of counts, seven
+/// decades of values at α = 10⁻³, wider than an output's spread in
+/// practice.
+const DENSE_SPAN: i64 = 8192;
+
+impl PartialEq for BucketStore {
+    fn eq(&self, other: &Self) -> bool {
+        self.len() == other.len() && self.iter().eq(other.iter())
+    }
+}
+
+impl Eq for BucketStore {}
 
 /// [`BucketStore`] as saved: keys ascending, each with its (non-zero) count.
 #[derive(Serialize, Deserialize)]
@@ -215,7 +242,7 @@ struct SavedStore {
 
 impl From<BucketStore> for SavedStore {
     fn from(s: BucketStore) -> Self {
-        let (keys, counts) = s.buckets.into_iter().unzip();
+        let (keys, counts) = s.iter().unzip();
         Self { keys, counts }
     }
 }
@@ -245,9 +272,11 @@ impl TryFrom<SavedStore> for BucketStore {
         if s.counts.contains(&0) {
             return Err("a bucket store holds an empty bucket".into());
         }
-        Ok(Self {
-            buckets: s.keys.into_iter().zip(s.counts).collect(),
-        })
+        let mut store = Self::default();
+        for (key, count) in s.keys.into_iter().zip(s.counts) {
+            store.add(key, count);
+        }
+        Ok(store)
     }
 }
 
@@ -255,18 +284,62 @@ impl BucketStore {
     /// Values stored; `None` if the counts overflow u64 (only corrupt saved
     /// state can do that).
     fn total(&self) -> Option<u64> {
-        self.buckets
-            .values()
-            .try_fold(0u64, |sum, &c| sum.checked_add(c))
+        self.iter().try_fold(0u64, |sum, (_, c)| sum.checked_add(c))
+    }
+
+    /// Buckets in use.
+    fn len(&self) -> usize {
+        self.dense_used + self.sparse.len()
+    }
+
+    /// The non-empty buckets, `(key, count)` by ascending key.
+    fn iter(&self) -> impl DoubleEndedIterator<Item = (i64, u64)> + '_ {
+        let lo = self.lo;
+        let entry = |(&k, &c): (&i64, &u64)| (k, c);
+        let dense = self
+            .dense
+            .iter()
+            .enumerate()
+            .filter(|&(_, &c)| c != 0)
+            .map(move |(i, &c)| (lo + i as i64, c));
+        // No sparse key lies inside the window: those below it, then it,
+        // then those above.
+        self.sparse
+            .range(..lo)
+            .map(entry)
+            .chain(dense)
+            .chain(self.sparse.range(lo..).map(entry))
     }
 
     /// Adds `n` (> 0) values of bucket `key`.
     fn add(&mut self, key: i64, n: u64) {
-        *self.buckets.entry(key).or_insert(0) += n;
+        debug_assert!(n > 0);
+        if self.dense.is_empty() {
+            self.lo = key;
+            self.dense.push(0);
+        }
+        let hi = self.lo + self.dense.len() as i64;
+        if key >= hi && key - self.lo < DENSE_SPAN {
+            self.dense.resize((key - self.lo + 1) as usize, 0);
+        } else if key < self.lo && hi - key <= DENSE_SPAN {
+            let grow = (self.lo - key) as usize;
+            self.dense.splice(0..0, std::iter::repeat_n(0, grow));
+            self.lo = key;
+        } else if key < self.lo || key >= hi {
+            // Beyond what the window may span, now and (as it only grows)
+            // for good.
+            *self.sparse.entry(key).or_insert(0) += n;
+            return;
+        }
+        let slot = &mut self.dense[(key - self.lo) as usize];
+        if *slot == 0 {
+            self.dense_used += 1;
+        }
+        *slot += n;
     }
 
     fn merge(&mut self, other: &Self) {
-        for (&key, &c) in &other.buckets {
+        for (key, c) in other.iter() {
             self.add(key, c);
         }
     }
@@ -397,7 +470,7 @@ impl QuantileSketch {
 
     /// Buckets in use (both signs): at most the number of non-zero values.
     pub fn bucket_count(&self) -> usize {
-        self.positive.buckets.len() + self.negative.buckets.len()
+        self.positive.len() + self.negative.len()
     }
 
     /// Estimate of the q-quantile, q ∈ [0, 1]: the order statistic of 0-based
@@ -422,7 +495,7 @@ impl QuantileSketch {
     fn rank_value(&self, rank: u64) -> f64 {
         let mut seen = 0u64;
         // Most negative first: the negative store's highest |x| keys.
-        for (&key, &c) in self.negative.buckets.iter().rev() {
+        for (key, c) in self.negative.iter().rev() {
             seen += c;
             if seen > rank {
                 return -sketch_value(key);
@@ -432,7 +505,7 @@ impl QuantileSketch {
         if seen > rank {
             return 0.0;
         }
-        for (&key, &c) in &self.positive.buckets {
+        for (key, c) in self.positive.iter() {
             seen += c;
             if seen > rank {
                 return sketch_value(key);
@@ -709,6 +782,10 @@ pub struct StudySummary {
     status_index: Option<usize>,
     /// Code of the `ok` status label.
     ok_code: usize,
+    /// Per output, the index of the event output whose zero makes it
+    /// undefined ([`OutputSpec::undefined_in`]), found once here rather
+    /// than by name for every row.
+    event_index: Vec<Option<usize>>,
     /// Accumulators, one per `specs` entry.
     pub outputs: Vec<OutputStat>,
     /// Rows pushed.
@@ -753,10 +830,14 @@ impl StudySummary {
                 OutputKind::Real | OutputKind::Bool => OutputStat::Numeric(OutputSummary::new()),
             })
             .collect();
+        let event_index = (0..specs.len())
+            .map(|j| OutputSpec::event_index(specs, j))
+            .collect();
         Self {
             specs,
             status_index,
             ok_code,
+            event_index,
             outputs,
             n_scenarios: 0,
             n_ok: 0,
@@ -789,10 +870,10 @@ impl StudySummary {
             if Some(i) == self.status_index {
                 continue;
             }
+            // `OutputSpec::undefined_in`, with the event's index found once.
+            let undefined = self.event_index[i].is_some_and(|e| values[e] == 0.0);
             match stat {
-                OutputStat::Numeric(s) if OutputSpec::undefined_in(self.specs, i, values) => {
-                    s.skip_undefined()
-                }
+                OutputStat::Numeric(s) if undefined => s.skip_undefined(),
                 OutputStat::Numeric(s) => s.push(v),
                 OutputStat::Label(c) => c.push(v),
             }
@@ -1209,6 +1290,56 @@ mod tests {
         ];
         let xs: Vec<f64> = (0..2001).map(|i| extremes[i % extremes.len()]).collect();
         assert_alpha_everywhere("extremes", &xs, &sketch_of(&xs));
+    }
+
+    #[test]
+    fn bucket_store_holds_exactly_what_a_map_would() {
+        // Keys that grow the window both ways, overrun it both ways and come
+        // back inside it, in several orders: the contents are a plain map's,
+        // every key in one place, the window never wider than its cap.
+        let mut r = Rng(5);
+        let span = DENSE_SPAN;
+        let mut keys: Vec<i64> = (0..20_000)
+            .map(|i| match i % 4 {
+                0 => (r.uniform() * 3.0 * span as f64) as i64 - span,
+                1 => 100 - i / 4,
+                2 => i / 2,
+                _ => 7,
+            })
+            .collect();
+        for order in 0..3 {
+            match order {
+                1 => keys.reverse(),
+                2 => keys.sort_unstable_by_key(|&k| (k % 97, k)),
+                _ => {}
+            }
+            let mut store = BucketStore::default();
+            let mut map = BTreeMap::<i64, u64>::new();
+            for (i, &k) in keys.iter().enumerate() {
+                let n = 1 + (i % 3) as u64;
+                store.add(k, n);
+                *map.entry(k).or_insert(0) += n;
+            }
+            let want: Vec<(i64, u64)> = map.iter().map(|(&k, &c)| (k, c)).collect();
+            assert_eq!(store.iter().collect::<Vec<_>>(), want, "order {order}");
+            let back: Vec<(i64, u64)> = store.iter().rev().collect();
+            assert!(back.iter().rev().eq(want.iter()), "order {order}");
+            assert_eq!(store.len(), map.len());
+            assert!(store.dense.len() as i64 <= span);
+            assert!(
+                !store.sparse.is_empty() && store.dense_used > 0,
+                "order {order}"
+            );
+            assert!(
+                store
+                    .sparse
+                    .keys()
+                    .all(|&k| k < store.lo || k >= store.lo + store.dense.len() as i64)
+            );
+            let mut merged = BucketStore::default();
+            merged.merge(&store);
+            assert_eq!(merged, store);
+        }
     }
 
     #[test]

@@ -1102,6 +1102,11 @@ fn run_into(
         }
     };
     let resumed_at = opts.resume.then_some(next);
+    // Each written output with the event that defines it, found once.
+    let written: Vec<(usize, Option<usize>)> = outputs
+        .iter()
+        .map(|&o| (o, OutputSpec::event_index(study.output_specs(), o)))
+        .collect();
     let body = (|| -> Result<(RunResult, Vec<AtomicFile>)> {
         let hooks = std::cell::RefCell::new(&mut *hooks);
         let encode = |first: u64, rows: &[Row]| match format {
@@ -1113,7 +1118,7 @@ fn run_into(
                         &source,
                         first + k as u64,
                         study,
-                        &outputs,
+                        &written,
                         row,
                         f32_out,
                     );
@@ -1318,12 +1323,15 @@ pub fn csv_header(study: &Study, source: &PointSource) -> String {
     h
 }
 
+/// Appends scenario `index`'s line of scenarios.csv: its lead columns, its
+/// varied inputs and `outputs` (each written output's index with its
+/// [`OutputSpec::event_index`]).
 fn csv_row(
     line: &mut String,
     source: &PointSource,
     index: u64,
     study: &Study,
-    outputs: &[usize],
+    outputs: &[(usize, Option<usize>)],
     row: &Row,
     f32_out: bool,
 ) {
@@ -1344,10 +1352,11 @@ fn csv_row(
         }
     }
     let specs = study.output_specs();
-    for &o in outputs {
+    for &(o, event) in outputs {
         line.push(',');
-        // A value that does not exist is an empty cell, not a number.
-        if !OutputSpec::undefined_in(specs, o, &row.outputs) {
+        // A value that does not exist (its event, `OutputSpec::event_index`,
+        // did not happen) is an empty cell, not a number.
+        if event.is_none_or(|e| row.outputs[e] != 0.0) {
             write_output(line, &specs[o], row.outputs[o], f32_out);
         }
     }

@@ -134,7 +134,9 @@ pub(crate) fn batch(
     let specs = study.output_specs();
     for &o in outputs {
         let spec = &specs[o];
-        let defined = |r: &Row| !OutputSpec::undefined_in(specs, o, &r.outputs);
+        let event = OutputSpec::event_index(specs, o);
+        // `OutputSpec::undefined_in`, with the event found once per column.
+        let defined = |r: &Row| event.is_none_or(|e| r.outputs[e] != 0.0);
         columns.push(match spec.kind {
             OutputKind::Real if f32_out => {
                 let mut b = Float32Builder::with_capacity(n);
