@@ -626,7 +626,8 @@ const CPU_BATCH_CHUNKS: u64 = 8;
 /// worker finishes them. The caller closes the last, ragged block. With
 /// `gpu` (and `T = f32`) the parameters are sampled on the CPU and
 /// simulated on the device, up to [`GPU_CHUNKS`] chunks per batch; the
-/// chunks and what is done with them are the same.
+/// chunks and what is done with them are the same. Either way the next
+/// batch is simulated while the last one is folded and written.
 #[allow(clippy::too_many_arguments)]
 fn execute<T: BatchReal>(
     study: &Study,
@@ -711,19 +712,11 @@ fn execute<T: BatchReal>(
         }
         Ok(())
     };
-    if gpu.batch_size(study.model).is_none() {
-        let mut start = range.start;
-        while start < range.end {
-            let end = batch_end(start);
-            absorb(start, &batch(start, end)?)?;
-            start = end;
-        }
-        return Ok(());
-    }
-    // On the device, two batches are in flight: while one is sampled,
-    // integrated and read back (on a scoped thread), the rows of the one
-    // before are summarised and written here. The rows and their order are
-    // those of the sequential loop.
+    // Two batches are in flight: while one is sampled and integrated (on
+    // a scoped thread: on the device, or on the CPU workers), the rows of
+    // the one before are summarised and written here, so the serial
+    // writing overlaps the next batch's work instead of idling the
+    // workers. The rows and their order are those of a sequential loop.
     std::thread::scope(|scope| {
         let launch = |start: u64| {
             let end = batch_end(start);
