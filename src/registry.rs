@@ -189,20 +189,21 @@ impl OutputSpec {
         serde_json::Value::Object(m)
     }
 
-    /// Whether output `j` of `specs` is undefined in the scenario whose
-    /// values (in registry order) are `values`: its event did not happen.
-    pub fn undefined_in(specs: &[OutputSpec], j: usize, values: &[f64]) -> bool {
-        Self::event_index(specs, j).is_some_and(|e| values[e] == 0.0)
-    }
-
     /// The index in `specs` of the event output whose zero makes output `j`
-    /// undefined ([`OutputSpec::defined_when`]), if it has one: what
-    /// [`OutputSpec::undefined_in`] looks up by name, for callers that
-    /// test many rows to find once.
+    /// undefined ([`OutputSpec::defined_when`]), if it has one. Found by
+    /// name, so callers find it once and test rows with
+    /// [`OutputSpec::is_defined`].
     pub fn event_index(specs: &[OutputSpec], j: usize) -> Option<usize> {
         specs[j]
             .defined_when
             .and_then(|event| specs.iter().position(|s| s.name == event))
+    }
+
+    /// Whether an output exists in the scenario whose values (in registry
+    /// order) are `values`, given its [`OutputSpec::event_index`]: it does
+    /// unless its event did not happen (is 0).
+    pub fn is_defined(event: Option<usize>, values: &[f64]) -> bool {
+        event.is_none_or(|e| values[e] != 0.0)
     }
 
     /// Why `estimator` (a design's: Sobol' indices, Morris elementary

@@ -214,8 +214,6 @@ struct BucketStore {
     lo: i64,
     /// Counts of the keys `lo..lo + dense.len()`, zero for a key with none.
     dense: Vec<u64>,
-    /// Non-zero entries of `dense`.
-    dense_used: usize,
     /// Counts of the keys outside the window.
     sparse: BTreeMap<i64, u64>,
 }
@@ -227,7 +225,7 @@ const DENSE_SPAN: i64 = 8192;
 
 impl PartialEq for BucketStore {
     fn eq(&self, other: &Self) -> bool {
-        self.len() == other.len() && self.iter().eq(other.iter())
+        self.iter().eq(other.iter())
     }
 }
 
@@ -289,7 +287,7 @@ impl BucketStore {
 
     /// Buckets in use.
     fn len(&self) -> usize {
-        self.dense_used + self.sparse.len()
+        self.dense.iter().filter(|&&c| c != 0).count() + self.sparse.len()
     }
 
     /// The non-empty buckets, `(key, count)` by ascending key.
@@ -331,11 +329,7 @@ impl BucketStore {
             *self.sparse.entry(key).or_insert(0) += n;
             return;
         }
-        let slot = &mut self.dense[(key - self.lo) as usize];
-        if *slot == 0 {
-            self.dense_used += 1;
-        }
-        *slot += n;
+        self.dense[(key - self.lo) as usize] += n;
     }
 
     fn merge(&mut self, other: &Self) {
@@ -782,8 +776,7 @@ pub struct StudySummary {
     status_index: Option<usize>,
     /// Code of the `ok` status label.
     ok_code: usize,
-    /// Per output, the index of the event output whose zero makes it
-    /// undefined ([`OutputSpec::undefined_in`]), found once here rather
+    /// Per output, its [`OutputSpec::event_index`], found once here rather
     /// than by name for every row.
     event_index: Vec<Option<usize>>,
     /// Accumulators, one per `specs` entry.
@@ -870,10 +863,10 @@ impl StudySummary {
             if Some(i) == self.status_index {
                 continue;
             }
-            // `OutputSpec::undefined_in`, with the event's index found once.
-            let undefined = self.event_index[i].is_some_and(|e| values[e] == 0.0);
             match stat {
-                OutputStat::Numeric(s) if undefined => s.skip_undefined(),
+                OutputStat::Numeric(s) if !OutputSpec::is_defined(self.event_index[i], values) => {
+                    s.skip_undefined()
+                }
                 OutputStat::Numeric(s) => s.push(v),
                 OutputStat::Label(c) => c.push(v),
             }
@@ -1327,7 +1320,7 @@ mod tests {
             assert_eq!(store.len(), map.len());
             assert!(store.dense.len() as i64 <= span);
             assert!(
-                !store.sparse.is_empty() && store.dense_used > 0,
+                !store.sparse.is_empty() && store.dense.iter().any(|&c| c != 0),
                 "order {order}"
             );
             assert!(

@@ -16,7 +16,8 @@ struct HeadInjury {
     hic36: f32,
     clip3ms_g: f32,
     peak_g: f32,
-    // At least the largest value in ring, g.
+    // The Rust twin's bound of the ring, for its pruned search; not used
+    // here (zero), kept for the shared layout.
     ring_bound_g: f32,
     head: u32,
     bins: u32,
@@ -38,9 +39,8 @@ fn max_nan(m: f32, x: f32) -> f32 {
 // search while the ring's bound cannot win) leave the maxima bit for bit as
 // they are, and here made the kernel slower on lavapipe (a loop of runtime
 // length and a branch that differs between scenarios, for a search that is
-// a few per cent of the step: docs/performance.md). `ring_bound_g` is kept
-// as the Rust twin keeps it after a search: the largest bin in the ring.
-// The state lives in the kernel's private `injury`.
+// a few per cent of the step: docs/performance.md), so `ring_bound_g` is
+// left as it starts. The state lives in the kernel's private `injury`.
 fn push_bin(mean_accel_g: f32) {
     let n = INJURY_RING_LEN;
     let head = select(injury.head + 1u, 0u, injury.head >= n - 1u);
@@ -52,7 +52,6 @@ fn push_bin(mean_accel_g: f32) {
     let bin = INJURY_BIN_S;
     var sum = 0.0;
     var low = mean_accel_g;
-    var ring_max = 0.0;
     var h15 = 0.0;
     var h36 = 0.0;
     var i = head;
@@ -60,7 +59,6 @@ fn push_bin(mean_accel_g: f32) {
     while j <= HIC36_BINS {
         let a = injury.ring[i];
         sum = sum + a;
-        ring_max = max_nan(ring_max, a);
         if j <= CLIP_BINS && (a < low || is_nan(a)) {
             low = a;
         }
@@ -77,7 +75,6 @@ fn push_bin(mean_accel_g: f32) {
         i = select(i - 1u, n - 1u, i == 0u);
         j += 1u;
     }
-    injury.ring_bound_g = ring_max;
     injury.hic15 = max_nan(injury.hic15, h15);
     injury.hic36 = max_nan(injury.hic36, h36);
     injury.clip3ms_g = max_nan(injury.clip3ms_g, low);

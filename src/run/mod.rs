@@ -1347,9 +1347,8 @@ fn csv_row(
     let specs = study.output_specs();
     for &(o, event) in outputs {
         line.push(',');
-        // A value that does not exist (its event, `OutputSpec::event_index`,
-        // did not happen) is an empty cell, not a number.
-        if event.is_none_or(|e| row.outputs[e] != 0.0) {
+        // A value that does not exist is an empty cell, not a number.
+        if OutputSpec::is_defined(event, &row.outputs) {
             write_output(line, &specs[o], row.outputs[o], f32_out);
         }
     }

@@ -135,8 +135,7 @@ pub(crate) fn batch(
     for &o in outputs {
         let spec = &specs[o];
         let event = OutputSpec::event_index(specs, o);
-        // `OutputSpec::undefined_in`, with the event found once per column.
-        let defined = |r: &Row| event.is_none_or(|e| r.outputs[e] != 0.0);
+        let defined = |r: &Row| OutputSpec::is_defined(event, &r.outputs);
         columns.push(match spec.kind {
             OutputKind::Real if f32_out => {
                 let mut b = Float32Builder::with_capacity(n);

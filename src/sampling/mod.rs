@@ -197,9 +197,7 @@ impl PointSet {
             seed,
             philox,
             lhs_half_bits: lhs_half_bits(n),
-            scramble_seeds: std::array::from_fn(|d| {
-                philox.at(stream::SOBOL_SCRAMBLE, 0, d as u32)[0]
-            }),
+            scramble_seeds: std::array::from_fn(|d| scramble_seed(&philox, d as u32)),
         })
     }
 
@@ -256,11 +254,7 @@ impl PointSet {
             }
             Sampler::Sobol => {
                 let net = sobol_unscrambled(index as u32, d);
-                let seed = match self.scramble_seeds.get(d as usize) {
-                    Some(&seed) => seed,
-                    None => self.sobol_scramble_seed(d),
-                };
-                let scrambled = owen_scramble(net, seed);
+                let scrambled = owen_scramble(net, self.sobol_scramble_seed(d));
                 // The net point is the leading 32 bits; the jitter fills the
                 // 20 bits below, so the point stays in its elementary interval.
                 let jitter = self.philox.at(stream::SOBOL_JITTER, index, d)[0];
@@ -277,11 +271,20 @@ impl PointSet {
     }
 
     /// Sobol': the Owen-scramble seed of dimension `d`, word 0 of the Philox
-    /// block at `[0, 0, d, SOBOL_SCRAMBLE]`.
+    /// block at `[0, 0, d, SOBOL_SCRAMBLE]` (kept for the first
+    /// [`CACHED_SEEDS`] dimensions).
     #[inline]
     pub fn sobol_scramble_seed(&self, d: u32) -> u32 {
-        self.philox.at(stream::SOBOL_SCRAMBLE, 0, d)[0]
+        match self.scramble_seeds.get(d as usize) {
+            Some(&seed) => seed,
+            None => scramble_seed(&self.philox, d),
+        }
     }
+}
+
+/// [`PointSet::sobol_scramble_seed`], derived.
+fn scramble_seed(philox: &Philox, d: u32) -> u32 {
+    philox.at(stream::SOBOL_SCRAMBLE, 0, d)[0]
 }
 
 /// The Feistel half width `h` for `n` strata: the smallest `h ≥ 1` with

@@ -789,10 +789,10 @@ mod tests {
         .unwrap();
         let out = export(&csv, &["y".into(), "contact".into()]).unwrap();
         assert_eq!(out.text, "# y contact\n0.25 1\nnan 0\n");
+        assert_eq!((out.rows, out.not_ok, out.missing), (2, 0, 1));
         // A column named twice is refused, not read from its first copy.
         std::fs::write(&csv, "index,y,y,status\n0,0.25,0.5,ok\n").unwrap();
         let e = export(&csv, &["y".into()]).unwrap_err().to_string();
         assert!(e.contains("names this column twice"), "{e}");
-        assert_eq!((out.rows, out.not_ok, out.missing), (2, 0, 1));
     }
 }

@@ -100,8 +100,8 @@ impl<T: Lane> HeadInjury<T> {
     /// maxima are the maxima over all grid windows of the run.
     ///
     /// Two kinds of window cannot raise a maximum, and are not evaluated
-    /// (the window search was a third of a short run's time, and the one
-    /// loop of the GPU step that reads an array at a runtime index):
+    /// (the search of all 72 at every bin was about a fifth of an f32 step's
+    /// time on the reference study, docs/performance.md):
     ///
     /// * windows longer than the bins pushed so far: they add only the
     ///   zeros the ring starts with, so their integral is the same and
