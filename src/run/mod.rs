@@ -39,6 +39,7 @@ pub mod output;
 pub mod parquet;
 pub mod shard;
 pub mod source;
+pub mod text;
 
 use std::fmt::Write as _;
 use std::ops::Range;
@@ -1332,9 +1333,7 @@ fn csv_row(
     for (v, &x) in study.varied.iter().zip(&row.inputs) {
         line.push(',');
         match v.spec().kind {
-            Kind::Real | Kind::Path => {
-                let _ = write!(line, "{x}");
-            }
+            Kind::Real | Kind::Path => text::push_display(line, x),
             Kind::Bool => line.push_str(if x != 0.0 { "true" } else { "false" }),
             Kind::Choice(labels) => match labels.get(x as usize) {
                 Some(l) => line.push_str(l),
@@ -1364,10 +1363,10 @@ pub(crate) fn write_output(line: &mut String, spec: &OutputSpec, v: f64, f32_out
     match spec.kind {
         OutputKind::Real => {
             let written = if f32_out {
-                let _ = write!(line, "{}", v as f32);
+                text::push_display(line, v as f32);
                 f64::from(v as f32)
             } else {
-                let _ = write!(line, "{v}");
+                text::push_display(line, v);
                 v
             };
             if written.is_finite() && written.fract() == 0.0 {
