@@ -342,7 +342,18 @@ impl BucketStore {
 /// Bucket key of a positive finite magnitude: ⌈log_γ x⌉, so bucket k holds
 /// (γ^(k−1), γ^k].
 fn sketch_key(x: f64) -> i64 {
-    (x.ln() / SKETCH_LN_GAMMA).ceil() as i64
+    ceil_to_i64(x.ln() / SKETCH_LN_GAMMA)
+}
+
+/// `y.ceil() as i64` for |y| < 2^53 (every key: |ln x| ≤ 745 for finite
+/// x), without the call to libm's `ceil` that the baseline x86-64 target
+/// makes (it has no rounding instruction), which was a fifth of the
+/// sketch's cost: the truncation toward zero, plus one where it fell below.
+#[inline(always)]
+fn ceil_to_i64(y: f64) -> i64 {
+    let t = y as i64;
+    // Branch-free: which way a key rounds is a coin toss to the predictor.
+    t + i64::from((t as f64) < y)
 }
 
 /// Keys of the smallest positive subnormal and of `f64::MAX`: every finite
@@ -1043,6 +1054,29 @@ pub(crate) fn selected_summary(selected: &[usize], summary: &StudySummary) -> Va
 mod tests {
     use super::*;
     use crate::models::crash::CRASH_OUTPUTS;
+
+    /// The sketch's rounding up equals `f64::ceil` at integers, just above
+    /// and below them, at ±0, and across the whole key range.
+    #[test]
+    fn ceil_to_i64_is_ceil() {
+        let mut ys = vec![0.0, -0.0, 0.5, -0.5, 1.0, -1.0, 1e-300, -1e-300];
+        for k in -400_000i64..=400_000 {
+            if k % 997 == 0 || k.abs() < 3 {
+                let y = k as f64;
+                ys.extend([y, y.next_up(), y.next_down(), y + 0.5]);
+            }
+        }
+        let mut rng = Rng(7);
+        for _ in 0..100_000 {
+            ys.push((rng.uniform() - 0.5) * 8e5);
+        }
+        for y in ys {
+            assert_eq!(ceil_to_i64(y), y.ceil() as i64, "{y:e}");
+        }
+        let (lo, hi) = key_range();
+        assert_eq!(lo, (f64::from_bits(1).ln() / SKETCH_LN_GAMMA).ceil() as i64);
+        assert_eq!(hi, (f64::MAX.ln() / SKETCH_LN_GAMMA).ceil() as i64);
+    }
 
     /// SplitMix64: a tiny deterministic generator for test data.
     struct Rng(u64);
