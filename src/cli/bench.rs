@@ -516,8 +516,9 @@ struct HostRow {
 
 /// `chairsim bench --host-path`: the host side of a run at the rate a GPU
 /// would feed it. The same scenarios in memory (the baseline: no file),
-/// then as `chairsim run` writes them with each `--format`, in this order,
-/// so a growing peak memory would show.
+/// then as `chairsim run` writes them with each `--format`, in this order
+/// within each pass, so a growing peak memory would show; the passes
+/// repeat the whole sequence.
 pub(super) fn host_path_cmd(args: &BenchArgs) -> Result<ExitCode> {
     let study = host_path_study()?;
     let precision: Precision = args.precision.into();
@@ -531,23 +532,29 @@ pub(super) fn host_path_cmd(args: &BenchArgs) -> Result<ExitCode> {
     let cpu = cpu_model().unwrap_or_else(|| "unknown CPU".to_string());
     let tmp = tempfile::tempdir().context("a temporary directory for the bench's runs")?;
     let mut steps_per_run = 0;
-    let mut rows: Vec<HostRow> = Vec::new();
     let formats = [
         ("in memory", None),
         ("none", Some(run::ScenarioFormat::None)),
         ("csv", Some(run::ScenarioFormat::Csv)),
         ("parquet", Some(run::ScenarioFormat::Parquet)),
     ];
-    for (label, format) in formats {
-        let mut row = HostRow {
+    let mut rows: Vec<HostRow> = formats
+        .iter()
+        .map(|&(label, _)| HostRow {
             label,
             run_s: Vec::new(),
             total_s: Vec::new(),
             file_bytes: 0,
             peak_rss_mib: None,
-        };
-        // One warm-up, then the timed runs.
-        for k in 0..=args.repeat {
+        })
+        .collect();
+    // One warm-up pass, then the timed passes, each running every
+    // configuration once: the rows interleave, so the drift of a shared
+    // machine falls on all of them alike instead of on whichever row it
+    // happened to meet. A row's peak memory is read after its first timed
+    // run, in the first pass, so a peak that grows from row to row shows.
+    for k in 0..=args.repeat {
+        for (row, &(label, format)) in rows.iter_mut().zip(&formats) {
             let count = if k == 0 { n.min(1 << 16) } else { n };
             let t0 = std::time::Instant::now();
             let (run_s, steps) = match format {
@@ -574,9 +581,10 @@ pub(super) fn host_path_cmd(args: &BenchArgs) -> Result<ExitCode> {
                 row.run_s.push(run_s);
                 steps_per_run = steps;
             }
+            if k == 1 {
+                row.peak_rss_mib = peak_rss_mib();
+            }
         }
-        row.peak_rss_mib = peak_rss_mib();
-        rows.push(row);
     }
     let rate = |xs: &[f64]| median(xs).max(1e-12);
     let csv_rate = rows
@@ -627,7 +635,7 @@ pub(super) fn host_path_cmd(args: &BenchArgs) -> Result<ExitCode> {
     } else {
         writeln!(
             out,
-            "chairsim {} bench --host-path: {} at 2 steps per scenario ({n} scenarios, {steps_per_run} steps per run), {} {}, {} timed runs each",
+            "chairsim {} bench --host-path: {} at 2 steps per scenario ({n} scenarios, {steps_per_run} steps per run), {} {}, {} timed runs each, the formats interleaved",
             env!("CARGO_PKG_VERSION"),
             study.name,
             engine.backend(),
