@@ -2,8 +2,8 @@
 //! shortest digits that read back exactly, positional, never an exponent),
 //! produced faster.
 //!
-//! Formatting was the largest single cost of a CSV run (a fifth to a third
-//! of `run --format csv` at two steps per scenario): `std::fmt` finds the
+//! Formatting was the largest single cost of a CSV run (two-fifths of
+//! `run --format csv` at two steps per scenario): `std::fmt` finds the
 //! shortest digits with Grisu and then lays them out through its
 //! `Formatter` machinery. Żmij (the `zmij` crate, which serde_json uses)
 //! finds the shortest, closest digits several times faster but writes them
@@ -33,15 +33,7 @@ impl Shortest for f32 {
         self.is_finite()
     }
     fn exact(self) -> (u64, i32) {
-        let bits = self.to_bits();
-        let field = ((bits >> 23) & 0xFF) as i32;
-        let fraction = u64::from(bits & 0x7F_FFFF);
-        let (m, e) = if field == 0 {
-            (fraction, -149)
-        } else {
-            (fraction | 1 << 23, field - 150)
-        };
-        odd_part(m, e)
+        exact_of(u64::from(self.to_bits()), 23, 8)
     }
     fn non_finite(self) -> &'static str {
         non_finite_text(self.is_nan(), self.is_sign_negative())
@@ -53,22 +45,26 @@ impl Shortest for f64 {
         self.is_finite()
     }
     fn exact(self) -> (u64, i32) {
-        let bits = self.to_bits();
-        let field = ((bits >> 52) & 0x7FF) as i32;
-        let fraction = bits & 0xF_FFFF_FFFF_FFFF;
-        let (m, e) = if field == 0 {
-            (fraction, -1074)
-        } else {
-            (fraction | 1 << 52, field - 1075)
-        };
-        odd_part(m, e)
+        exact_of(self.to_bits(), 52, 11)
     }
     fn non_finite(self) -> &'static str {
         non_finite_text(self.is_nan(), self.is_sign_negative())
     }
 }
 
-fn odd_part(m: u64, e: i32) -> (u64, i32) {
+/// A finite IEEE value's magnitude from its bits (`fraction_bits` stored
+/// significand bits under `exponent_bits` of biased exponent) as
+/// `m × 2^e` with `m` odd, or `m = 0` for zero.
+fn exact_of(bits: u64, fraction_bits: u32, exponent_bits: u32) -> (u64, i32) {
+    let fraction = bits & ((1 << fraction_bits) - 1);
+    let field = ((bits >> fraction_bits) & ((1 << exponent_bits) - 1)) as i32;
+    // The exponent bias, counted from the significand's last bit.
+    let bias = (1 << (exponent_bits - 1)) - 1 + fraction_bits as i32;
+    let (m, e) = if field == 0 {
+        (fraction, 1 - bias)
+    } else {
+        (fraction | 1 << fraction_bits, field - bias)
+    };
     let shift = m.trailing_zeros().min(63);
     (m >> shift, e + shift as i32)
 }
@@ -268,6 +264,19 @@ mod tests {
         let mut s = String::new();
         push_display(&mut s, x);
         s
+    }
+
+    #[test]
+    fn exact_is_the_value_with_an_odd_significand() {
+        assert_eq!(1.0f32.exact(), (1, 0));
+        assert_eq!((-0.75f32).exact(), (3, -2));
+        assert_eq!(f32::from_bits(1).exact(), (1, -149));
+        assert_eq!(f32::MAX.exact(), ((1 << 24) - 1, 104));
+        assert_eq!(0.0f32.exact().0, 0);
+        assert_eq!(6.0f64.exact(), (3, 1));
+        assert_eq!(f64::from_bits(1).exact(), (1, -1074));
+        assert_eq!(f64::MAX.exact(), ((1 << 53) - 1, 971));
+        assert_eq!((-0.0f64).exact().0, 0);
     }
 
     #[test]
