@@ -24,8 +24,6 @@ pub trait Shortest: Copy + zmij::Float {
     /// The finite, non-zero value as `significand × 2^exponent`, the
     /// significand odd.
     fn exact(self) -> (u64, i32);
-    /// `Display`'s text of a value that is not finite (`NaN`, `inf`, `-inf`).
-    fn non_finite(self) -> &'static str;
 }
 
 impl Shortest for f32 {
@@ -35,9 +33,6 @@ impl Shortest for f32 {
     fn exact(self) -> (u64, i32) {
         exact_of(u64::from(self.to_bits()), 23, 8)
     }
-    fn non_finite(self) -> &'static str {
-        non_finite_text(self.is_nan(), self.is_sign_negative())
-    }
 }
 
 impl Shortest for f64 {
@@ -46,9 +41,6 @@ impl Shortest for f64 {
     }
     fn exact(self) -> (u64, i32) {
         exact_of(self.to_bits(), 52, 11)
-    }
-    fn non_finite(self) -> &'static str {
-        non_finite_text(self.is_nan(), self.is_sign_negative())
     }
 }
 
@@ -69,22 +61,15 @@ fn exact_of(bits: u64, fraction_bits: u32, exponent_bits: u32) -> (u64, i32) {
     (m >> shift, e + shift as i32)
 }
 
-fn non_finite_text(nan: bool, negative: bool) -> &'static str {
-    match (nan, negative) {
-        (true, _) => "NaN",
-        (false, false) => "inf",
-        (false, true) => "-inf",
-    }
-}
-
 /// Appends `x` to `line` exactly as `write!(line, "{x}")` would.
 pub fn push_display<F: Shortest>(line: &mut String, x: F) {
+    let mut buffer = zmij::Buffer::new();
+    let literal = buffer.format(x);
+    // Żmij writes `NaN`, `inf` and `-inf` as `Display` does.
     if !x.finite() {
-        line.push_str(x.non_finite());
+        line.push_str(literal);
         return;
     }
-    let mut buffer = zmij::Buffer::new();
-    let literal = buffer.format_finite(x);
     let (m, e) = x.exact();
     // The common case: Żmij wrote the value positionally (`12.34`,
     // `0.001234`, `1200.0`), and it is no tie. Its digits then carry
@@ -302,6 +287,7 @@ mod tests {
             f32::from_bits(0x3C88_0000),
             1e10,
             f32::NAN,
+            -f32::NAN,
             f32::INFINITY,
             f32::NEG_INFINITY,
         ];
@@ -325,6 +311,8 @@ mod tests {
             -0.000_001_5,
             f64::from(f32::from_bits(0x3980_0000)),
             f64::NAN,
+            -f64::NAN,
+            f64::INFINITY,
             f64::NEG_INFINITY,
         ];
         for x in f64s {
