@@ -350,10 +350,19 @@ fn run_setup(end: u32) -> bool {
     // (cos, sin) of the state's angles, for the next step and the tracker
     // (recomputed from the state when a dispatch resumes the run).
     var trig = trig_of();
+    // Settling and the tracked steps share one call of the step, as in the
+    // CPU engine's lane loop: the compiler inlines every call, and a
+    // second copy of the step in the loop ran the whole kernel at 0.65x
+    // on lavapipe (docs/performance.md, change 8).
     while k < end {
-        if k < settle {
-            step_at(trig);
-            trig = trig_of();
+        let settling = k < settle;
+        if !settling && status != STATUS_OK {
+            k = total;
+            break;
+        }
+        let rep = step_at(trig);
+        trig = trig_of();
+        if settling {
             k += 1u;
             if k == settle {
                 begin_sim(trig);
@@ -361,12 +370,6 @@ fn run_setup(end: u32) -> bool {
             continue;
         }
         let i = k - settle;
-        if status != STATUS_OK {
-            k = total;
-            break;
-        }
-        let rep = step_at(trig);
-        trig = trig_of();
         tracker_update(trig, rep);
         if i % 64u == 63u {
             status = state_status();
