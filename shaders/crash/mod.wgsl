@@ -351,34 +351,59 @@ fn run_setup(end: u32) -> bool {
     // (recomputed from the state when a dispatch resumes the run).
     var trig = trig_of();
     // Settling and the tracked steps share one call of the step, as in the
-    // CPU engine's lane loop: the compiler inlines every call, and a
-    // second copy of the step in the loop ran the whole kernel at 0.65x
-    // on lavapipe (docs/performance.md, change 8).
-    while k < end {
-        let settling = k < settle;
-        if !settling && status != STATUS_OK {
-            k = total;
-            break;
-        }
-        let rep = step_at(trig);
-        trig = trig_of();
-        if settling {
+    // CPU engine's lane loop: the compiler inlines every call, and a second
+    // copy of the step ran the whole kernel at 0.65x on lavapipe. The work
+    // of a few steps (the pulse onset's tracker, the health check every 64
+    // steps) leaves the stepping loop and runs in the outer one: lavapipe
+    // (Mesa 22's gallivm) runs the body of every branch under a mask,
+    // taken or not, so a branch in the stepping loop cost its body at
+    // every step (docs/performance.md, changes 8 and 9).
+    var onset = false;
+    var health = false;
+    loop {
+        while k < end {
+            let settling = k < settle;
+            if !settling && status != STATUS_OK {
+                k = total;
+                break;
+            }
+            let rep = step_at(trig);
+            trig = trig_of();
+            if settling {
+                k += 1u;
+                if k == settle {
+                    onset = true;
+                    break;
+                }
+                continue;
+            }
+            let i = k - settle;
+            tracker_update(trig, rep);
             k += 1u;
-            if k == settle {
-                begin_sim(trig);
+            if i % 64u == 63u {
+                health = true;
+                break;
+            }
+            if rested() {
+                k = total;
+                break;
+            }
+        }
+        if onset {
+            onset = false;
+            begin_sim(trig);
+            continue;
+        }
+        if health {
+            health = false;
+            status = state_status();
+            if rested() {
+                k = total;
+                break;
             }
             continue;
         }
-        let i = k - settle;
-        tracker_update(trig, rep);
-        if i % 64u == 63u {
-            status = state_status();
-        }
-        k += 1u;
-        if rested() {
-            k = total;
-            break;
-        }
+        break;
     }
     return k == total;
 }

@@ -99,27 +99,37 @@ fn envelope(l: Line, xc: f32, r: f32) -> Envelope {
     }
     let r2 = r * r;
     var i = start;
+    // Vertex i, carried from one pass to the next, so that each pass reads
+    // one vertex (i + 1) where it read two, some of them twice: each read
+    // is at a runtime index, from memory (lane by lane on lavapipe), and
+    // the compiler did not merge them (docs/performance.md, change 10).
+    var xi = xs(l, i);
+    var zi = zs(l, i);
     while i < n {
-        let u = xs(l, i) - xc;
+        let u = xi - xc;
         if u > r {
             break;
         }
         if abs(u) < r {
             let root = sqrt(r2 - u * u);
-            let h = zs(l, i) + root;
+            let h = zi + root;
             if h > best {
                 best = h;
                 slope = u / root;
             }
         }
+        var xn = xi;
+        var zn = zi;
         if i + 1u < n {
-            let dx = xs(l, i + 1u) - xs(l, i);
+            xn = xs(l, i + 1u);
+            zn = zs(l, i + 1u);
+            let dx = xn - xi;
             if dx > 0.0 {
-                let m = (zs(l, i + 1u) - zs(l, i)) / dx;
+                let m = (zn - zi) / dx;
                 let inv = 1.0 / sqrt(1.0 + m * m);
                 let xt = xc + r * m * inv;
-                if xt >= xs(l, i) && xt <= xs(l, i + 1u) {
-                    let h = zs(l, i) + m * (xt - xs(l, i)) + r * inv;
+                if xt >= xi && xt <= xn {
+                    let h = zi + m * (xt - xi) + r * inv;
                     if h > best {
                         best = h;
                         slope = m;
@@ -127,6 +137,8 @@ fn envelope(l: Line, xc: f32, r: f32) -> Envelope {
                 }
             }
         }
+        xi = xn;
+        zi = zn;
         i += 1u;
     }
     return Envelope(best, slope);
