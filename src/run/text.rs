@@ -225,13 +225,7 @@ fn parse_exponent(text: &[u8]) -> i32 {
 }
 
 fn push_zeros(line: &mut String, count: i32) {
-    const ZEROS: &str = "0000000000000000000000000000000000000000000000000000000000000000";
-    let mut left = count.max(0) as usize;
-    while left > 0 {
-        let n = left.min(ZEROS.len());
-        line.push_str(&ZEROS[..n]);
-        left -= n;
-    }
+    line.extend(std::iter::repeat_n('0', count.max(0) as usize));
 }
 
 #[cfg(test)]
