@@ -507,6 +507,13 @@ macro_rules! output_registry {
             }
         }
 
+        impl<T: $crate::num::real::LaneCopy> $crate::num::real::LaneCopy for $name<T> {
+            #[inline]
+            fn with_lane(self, l: usize, from: Self) -> Self {
+                $name { $( $field: self.$field.with_lane(l, from.$field), )* }
+            }
+        }
+
         // SAFETY: `#[repr(C)]` and every field is `T`, so there is no
         // padding; for `T = f32 | f64` every bit pattern is valid.
         unsafe impl bytemuck::Zeroable for $name<f32> {}

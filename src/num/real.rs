@@ -116,6 +116,8 @@ pub trait LaneMask:
     fn all(self) -> bool;
     /// True in some lane.
     fn any(self) -> bool;
+    /// `b` in every lane.
+    fn splat(b: bool) -> Self;
 }
 
 impl LaneMask for bool {
@@ -126,6 +128,10 @@ impl LaneMask for bool {
     #[inline(always)]
     fn any(self) -> bool {
         self
+    }
+    #[inline(always)]
+    fn splat(b: bool) -> Self {
+        b
     }
 }
 
@@ -276,6 +282,43 @@ impl<const L: usize> LaneMask for Mask<L> {
     #[inline(always)]
     fn any(self) -> bool {
         self.0.iter().fold(false, |a, &b| a | b)
+    }
+    #[inline(always)]
+    fn splat(b: bool) -> Self {
+        Mask([b; L])
+    }
+}
+
+/// One lane of a batch value replaced by another's: how the CPU engine
+/// starts the next scenario in a lane whose run has ended while the other
+/// lanes run on. Implemented for [`Lanes`], [`Mask`], arrays and the
+/// structs the batch step carries (each listing its fields in a struct
+/// expression, so a field added later cannot be forgotten).
+pub trait LaneCopy: Copy {
+    /// `self` with lane `l` taken from `from`.
+    fn with_lane(self, l: usize, from: Self) -> Self;
+}
+
+impl<S: Real, const L: usize> LaneCopy for Lanes<S, L> {
+    #[inline]
+    fn with_lane(mut self, l: usize, from: Self) -> Self {
+        self.0[l] = from.0[l];
+        self
+    }
+}
+
+impl<const L: usize> LaneCopy for Mask<L> {
+    #[inline]
+    fn with_lane(mut self, l: usize, from: Self) -> Self {
+        self.0[l] = from.0[l];
+        self
+    }
+}
+
+impl<X: LaneCopy, const N: usize> LaneCopy for [X; N] {
+    #[inline]
+    fn with_lane(self, l: usize, from: Self) -> Self {
+        std::array::from_fn(|j| self[j].with_lane(l, from[j]))
     }
 }
 

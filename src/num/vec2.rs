@@ -3,7 +3,7 @@
 //! from one source, so this small type is written here; it mirrors WGSL's
 //! `vec2<f32>` one to one.
 
-use crate::num::real::Lane;
+use crate::num::real::{Lane, LaneCopy};
 use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 
 /// (x forward, z up) in the model frame.
@@ -12,6 +12,13 @@ use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 pub struct V2<T> {
     pub x: T,
     pub z: T,
+}
+
+impl<T: LaneCopy> LaneCopy for V2<T> {
+    #[inline]
+    fn with_lane(self, l: usize, from: Self) -> Self {
+        v2(self.x.with_lane(l, from.x), self.z.with_lane(l, from.z))
+    }
 }
 
 #[inline(always)]

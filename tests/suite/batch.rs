@@ -149,3 +149,53 @@ fn tabulated_pulse_and_obstacle_law_batch_exactly() {
     assert_batch_is_scalar::<f64>("tables f64", &list, &tables);
     assert_batch_is_scalar::<f32>("tables f32", &list, &tables);
 }
+
+#[test]
+fn lanes_refilled_mid_run_keep_every_outcome_exact() {
+    // Many more scenarios of one batch key than lanes, ending at many
+    // different steps, so that lanes free and take the next scenario at
+    // different points of the batch's clock: at rest, at their last step,
+    // at a failed health check, and at the onset itself (no tracked step,
+    // or a state already non-finite), which refills the lane before the
+    // next step. Each key also runs without settling (the onset at the
+    // refill itself) and at a step whose head-injury bin is ten steps.
+    let mut list = Vec::new();
+    for extra in [
+        vec![],
+        vec![("settle_ms", 0.0)],
+        vec![("dt_ms", 0.05), ("sim_duration_ms", 80.0)],
+    ] {
+        for j in 0..29 {
+            let mut o = extra.clone();
+            let duration_ms = match j % 6 {
+                0 => 0.0,
+                1 => 7.3 + j as f64,
+                _ => 30.0 + 13.0 * j as f64,
+            };
+            if !extra.iter().any(|(k, _)| *k == "sim_duration_ms") {
+                o.push(("sim_duration_ms", duration_ms));
+            }
+            o.push(("pulse_peak_g", 3.0 + (j % 5) as f64 * 3.0));
+            o.push(("mu_seat", 0.2 + 0.03 * (j % 7) as f64));
+            match j % 9 {
+                4 => o.push(("pulse_peak_g", 1e4)),
+                7 => o.push(("mu_seat", f64::NAN)),
+                _ => {}
+            }
+            list.push(params(&o));
+        }
+    }
+    let tables = Tables::default();
+    let ones: Vec<_> = list.iter().map(|p| simulate(p, &tables)).collect();
+    let status = |o: &CrashOutcome<f64>| o.status as u32;
+    assert!(
+        ones.iter()
+            .filter(|o| status(o) == STATUS_UNSTABLE || status(o) == STATUS_NONFINITE)
+            .count()
+            >= 6,
+        "the test needs lanes that stop early: {:?}",
+        ones.iter().map(status).collect::<Vec<_>>()
+    );
+    assert_batch_is_scalar::<f64>("refilled f64", &list, &tables);
+    assert_batch_is_scalar::<f32>("refilled f32", &list, &tables);
+}

@@ -34,7 +34,7 @@ use super::geometry::{
     NECK_STOP_STIFFNESS, ObstacleBox, PADDED_MAX_PENETRATION_M, PELVIS, SETTLE_TAU_S, SHANK,
     SHELL_DAMPING, SHELL_STIFFNESS, Setup, Surface, TORSO, Tether,
 };
-use crate::num::real::{Lane, LaneMask};
+use crate::num::real::{Lane, LaneCopy, LaneMask};
 use crate::num::vec2::{V2, v2};
 
 /// Number of frictional contacts, each with one stick–slip state.
@@ -108,6 +108,20 @@ impl<T: Lane> CrashState<T> {
             slip: [z; N_CONTACTS],
             entered: [z; N_CONTACTS],
             time_s: -(s.dt * T::of(s.settle_steps as f64)),
+        }
+    }
+}
+
+impl<T: LaneCopy> LaneCopy for CrashState<T> {
+    fn with_lane(self, l: usize, from: Self) -> Self {
+        CrashState {
+            chair_q: self.chair_q.with_lane(l, from.chair_q),
+            chair_v: self.chair_v.with_lane(l, from.chair_v),
+            occ_q: self.occ_q.with_lane(l, from.occ_q),
+            occ_v: self.occ_v.with_lane(l, from.occ_v),
+            slip: self.slip.with_lane(l, from.slip),
+            entered: self.entered.with_lane(l, from.entered),
+            time_s: self.time_s.with_lane(l, from.time_s),
         }
     }
 }

@@ -19,7 +19,7 @@
 //! window alone, whereas differences of a running integral lose digits as V
 //! grows over a long run.
 
-use crate::num::real::{Lane, LaneMask};
+use crate::num::real::{Lane, LaneCopy, LaneMask};
 
 /// Width of one acceleration bin, s.
 pub const INJURY_BIN_S: f64 = 0.0005;
@@ -210,6 +210,27 @@ impl<T: Lane> HeadInjury<T> {
     /// Bins pushed (saturating at `u32::MAX`).
     pub fn bins(&self) -> u32 {
         self.bins
+    }
+}
+
+/// The ring position and the bin count are the batch's, not the lane's: a
+/// lane restarted with a fresh scenario (its values zeroed by `from`, a new
+/// `HeadInjury`) takes the next bins at the shared position, and its windows
+/// longer than its own bins read the zeros it restarted with, as a fresh
+/// ring's do; the count, never below the lane's own, only widens the search
+/// by windows that cannot win (see [`HeadInjury::push_bin`]).
+impl<T: LaneCopy> LaneCopy for HeadInjury<T> {
+    fn with_lane(self, l: usize, from: Self) -> Self {
+        HeadInjury {
+            ring: self.ring.with_lane(l, from.ring),
+            hic15: self.hic15.with_lane(l, from.hic15),
+            hic36: self.hic36.with_lane(l, from.hic36),
+            clip3ms_g: self.clip3ms_g.with_lane(l, from.clip3ms_g),
+            peak_g: self.peak_g.with_lane(l, from.peak_g),
+            ring_bound_g: self.ring_bound_g.with_lane(l, from.ring_bound_g),
+            head: self.head,
+            bins: self.bins,
+        }
     }
 }
 

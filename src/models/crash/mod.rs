@@ -15,7 +15,7 @@ pub use outcome::{CRASH_OUTPUTS, CrashOutcome, crash_output};
 
 use crate::models::crash::injury::{HeadInjury, INJURY_BIN_S};
 use crate::models::crash::params::CrashParams;
-use crate::num::real::{Lane, LaneMask, Lanes, Real};
+use crate::num::real::{Lane, LaneCopy, LaneMask, Lanes, Real};
 use crate::num::vec2::{V2, v2};
 use dynamics::{
     CrashState, FLOOR_PART_CODES, N_OBSTACLE_PARTS, StepReport, TrackedReport, Trig, step_at,
@@ -180,7 +180,8 @@ fn head_acceleration<T: Lane>(
 }
 
 /// Running maxima and first-contact bookkeeping over t ≥ 0.
-struct Tracker<T> {
+#[derive(Clone, Copy)]
+struct Tracker<T: Lane> {
     origin: Points<T>,
     torso0: T,
     pitch0: T,
@@ -201,8 +202,9 @@ struct Tracker<T> {
     load_work_j: T,
     load_work_in_j: T,
     energy_excess_j: T,
-    /// Whether the audit has its onset values (the first update's report).
-    audit_started: bool,
+    /// Lanes whose audit waits for its onset values (the first update's
+    /// report).
+    audit_pending: T::Mask,
     /// When the pulse is over, s from the onset.
     pulse_end_s: T,
     /// Consecutive steps at rest after the pulse (a whole number).
@@ -215,11 +217,62 @@ struct Tracker<T> {
     steps_per_bin: u32,
 }
 
+/// Steps per head-injury bin: lane 0's, as a batch's lanes share dt
+/// (`Setup::batch_key`).
+fn steps_per_bin<T: Lane>(s: &Setup<T>) -> u32 {
+    let bin = <T::Scalar as Real>::of(INJURY_BIN_S) / s.dt.lane(0);
+    (num_traits::Float::round(bin).f64() as u32).max(1)
+}
+
+impl<T: LaneCopy> LaneCopy for Points<T> {
+    fn with_lane(self, l: usize, from: Self) -> Self {
+        Points {
+            head: self.head.with_lane(l, from.head),
+            knee: self.knee.with_lane(l, from.knee),
+            hip: self.hip.with_lane(l, from.hip),
+            chair: self.chair.with_lane(l, from.chair),
+            hip_on_seat: self.hip_on_seat.with_lane(l, from.hip_on_seat),
+            rear_wheel_z: self.rear_wheel_z.with_lane(l, from.rear_wheel_z),
+            castor_z: self.castor_z.with_lane(l, from.castor_z),
+        }
+    }
+}
+
+impl<S: Real, const L: usize> Tracker<Lanes<S, L>> {
+    /// Lane `l` restarted from `fresh`, a tracker started now ([`Tracker::new`]):
+    /// the onset of the scenario that lane `l` took when its last one ended.
+    /// The step clock's fields (`bin_count`, the injury ring's position and
+    /// count) stay the batch's: the lane's scenario began on a bin boundary,
+    /// so its bins are those of a tracker of its own (see `run_lanes`).
+    fn restart_lane(&mut self, l: usize, fresh: &Self) {
+        let t = *self;
+        *self = Tracker {
+            origin: t.origin.with_lane(l, fresh.origin),
+            torso0: t.torso0.with_lane(l, fresh.torso0),
+            pitch0: t.pitch0.with_lane(l, fresh.pitch0),
+            out: t.out.with_lane(l, fresh.out),
+            pitch_extreme: t.pitch_extreme.with_lane(l, fresh.pitch_extreme),
+            joint_overrun: t.joint_overrun.with_lane(l, fresh.joint_overrun),
+            overrun_m: t.overrun_m.with_lane(l, fresh.overrun_m),
+            kinetic0_j: t.kinetic0_j.with_lane(l, fresh.kinetic0_j),
+            load_work_j: t.load_work_j.with_lane(l, fresh.load_work_j),
+            load_work_in_j: t.load_work_in_j.with_lane(l, fresh.load_work_in_j),
+            energy_excess_j: t.energy_excess_j.with_lane(l, fresh.energy_excess_j),
+            audit_pending: t.audit_pending.with_lane(l, fresh.audit_pending),
+            pulse_end_s: t.pulse_end_s.with_lane(l, fresh.pulse_end_s),
+            rest_steps: t.rest_steps.with_lane(l, fresh.rest_steps),
+            hold_steps: t.hold_steps,
+            injury: t.injury.with_lane(l, fresh.injury),
+            bin_sum: t.bin_sum.with_lane(l, fresh.bin_sum),
+            bin_count: t.bin_count,
+            steps_per_bin: t.steps_per_bin,
+        };
+    }
+}
+
 impl<T: Lane> Tracker<T> {
     fn new(s: &Setup<T>, st: &CrashState<T>, trig: &Trig<T>, tables: &Tables<T::Scalar>) -> Self {
-        // Lane 0's: a batch's lanes share dt (`Setup::batch_key`).
-        let bin = <T::Scalar as Real>::of(INJURY_BIN_S) / s.dt.lane(0);
-        let steps_per_bin = (num_traits::Float::round(bin).f64() as u32).max(1);
+        let steps_per_bin = steps_per_bin(s);
         let hold = <T::Scalar as Real>::of(REST_HOLD_S) / s.dt.lane(0);
         let pulse_end_s = s.pulse.end_s(tables);
         Tracker {
@@ -238,7 +291,7 @@ impl<T: Lane> Tracker<T> {
             load_work_j: T::zero(),
             load_work_in_j: T::zero(),
             energy_excess_j: T::of(-ENERGY_GAIN_FLOOR_J),
-            audit_started: false,
+            audit_pending: T::Mask::splat(true),
             pulse_end_s,
             rest_steps: T::zero(),
             hold_steps: num_traits::Float::round(hold).f64().max(1.0),
@@ -284,10 +337,8 @@ impl<T: Lane> Tracker<T> {
         self.overrun_m = self.overrun_m.max(rep.overrun_m);
         // The energy audit. The report is the step's start state's, so the
         // first one is the onset's.
-        if !self.audit_started {
-            self.kinetic0_j = rep.kinetic_j;
-            self.audit_started = true;
-        }
+        self.kinetic0_j = T::select(self.audit_pending, rep.kinetic_j, self.kinetic0_j);
+        self.audit_pending = T::Mask::splat(false);
         let gain = rep.kinetic_j - self.kinetic0_j - self.load_work_j;
         let allowed = T::of(ENERGY_GAIN_FRACTION) * self.load_work_in_j;
         self.energy_excess_j = self.energy_excess_j.max(gain - allowed);
@@ -626,16 +677,17 @@ pub fn run_setup<T: Real>(
 /// eight f64 lanes fill an AVX-512 register (two AVX2 ones).
 pub const BATCH_LANES: usize = 8;
 
-/// Runs each scenario to completion, as [`simulate`] does, in batches of
-/// [`BATCH_LANES`] side by side; returned in `params` order.
+/// Runs each scenario to completion, as [`simulate`] does, [`BATCH_LANES`]
+/// side by side; returned in `params` order.
 ///
 /// Each outcome is [`simulate`]'s bit for bit: the batch step is the same
 /// code with each operation applied to every lane (see [`crate::num::real::Lane`]),
 /// and each lane keeps its own outcome tracker, its own step count and its
-/// own health check. Scenarios are batched with others of the same
+/// own health check. Scenarios run side by side with others of the same
 /// [`Setup::batch_key`] (in practice the whole call, unless the pulse shape,
-/// occupant model or settling time is varied), longest first; a short last
-/// batch repeats a lane and discards it.
+/// occupant model or settling time is varied), longest first; a lane whose
+/// run ends takes the next scenario of its key, and lanes left without one
+/// repeat a scenario and discard it.
 pub fn simulate_batch<S: BatchReal>(
     params: &[CrashParams<S>],
     tables: &Tables<S>,
@@ -695,24 +747,15 @@ fn simulate_lanes<S: Real>(params: &[CrashParams<S>], tables: &Tables<S>) -> Vec
         )
     });
     let mut out = vec![CrashOutcome::default(); setups.len()];
-    let mut start = 0;
-    while start < order.len() {
-        let key = setups[order[start]].batch_key();
-        let mut end = start + 1;
-        while end < order.len()
-            && end - start < BATCH_LANES
-            && setups[order[end]].batch_key() == key
-        {
-            end += 1;
+    let mut outcomes = Vec::new();
+    for group in order.chunk_by(|&a, &b| setups[a].batch_key() == setups[b].batch_key()) {
+        let group_setups: Vec<&Setup<S>> = group.iter().map(|&i| &setups[i]).collect();
+        outcomes.clear();
+        outcomes.resize(group.len(), CrashOutcome::default());
+        run_lanes_dispatch::<S, BATCH_LANES>(&group_setups, tables, &mut outcomes);
+        for (&i, o) in group.iter().zip(&outcomes) {
+            out[i] = *o;
         }
-        let lanes = &order[start..end];
-        let batch: [&Setup<S>; BATCH_LANES] =
-            std::array::from_fn(|l| &setups[lanes[l.min(lanes.len() - 1)]]);
-        let outcomes = run_lanes_dispatch(batch, lanes.len(), tables);
-        for (l, &i) in lanes.iter().enumerate() {
-            out[i] = outcomes[l];
-        }
-        start = end;
     }
     out
 }
@@ -720,10 +763,10 @@ fn simulate_lanes<S: Real>(params: &[CrashParams<S>], tables: &Tables<S>) -> Vec
 /// [`run_lanes`] compiled for the widest vector instructions the CPU has
 /// (chosen at run time: the engine's build targets baseline x86-64).
 fn run_lanes_dispatch<S: Real, const L: usize>(
-    setups: [&Setup<S>; L],
-    used: usize,
+    setups: &[&Setup<S>],
     tables: &Tables<S>,
-) -> [CrashOutcome<S>; L] {
+    out: &mut [CrashOutcome<S>],
+) -> usize {
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx512f")
@@ -731,126 +774,239 @@ fn run_lanes_dispatch<S: Real, const L: usize>(
             && std::arch::is_x86_feature_detected!("avx512vl")
         {
             // SAFETY: the features were just detected.
-            return unsafe { run_lanes_avx512(setups, used, tables) };
+            return unsafe { run_lanes_avx512::<S, L>(setups, tables, out) };
         }
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: as above.
-            return unsafe { run_lanes_avx2(setups, used, tables) };
+            return unsafe { run_lanes_avx2::<S, L>(setups, tables, out) };
         }
     }
     // No vector unit worth a third compiled copy of the step: one
     // scenario at a time.
-    let mut out = [CrashOutcome::default(); L];
-    for l in 0..used {
-        out[l] = run_setup(setups[l], tables, 0, &mut |_, _, _| {});
+    for (s, o) in setups.iter().zip(out) {
+        *o = run_setup(s, tables, 0, &mut |_, _, _| {});
     }
-    out
+    0
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2")]
 unsafe fn run_lanes_avx512<S: Real, const L: usize>(
-    setups: [&Setup<S>; L],
-    used: usize,
+    setups: &[&Setup<S>],
     tables: &Tables<S>,
-) -> [CrashOutcome<S>; L] {
-    run_lanes(setups, used, tables)
+    out: &mut [CrashOutcome<S>],
+) -> usize {
+    run_lanes::<S, L>(setups, tables, out)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn run_lanes_avx2<S: Real, const L: usize>(
-    setups: [&Setup<S>; L],
-    used: usize,
+    setups: &[&Setup<S>],
     tables: &Tables<S>,
-) -> [CrashOutcome<S>; L] {
-    run_lanes(setups, used, tables)
+    out: &mut [CrashOutcome<S>],
+) -> usize {
+    run_lanes::<S, L>(setups, tables, out)
 }
 
-/// [`run_setup`] for `L` scenarios of one [`Setup::batch_key`] side by
-/// side; lanes `used..` are padding and their outcomes meaningless.
+/// Where a lane of [`run_lanes`] is in its scenario's run.
+#[derive(Clone, Copy, PartialEq)]
+enum LanePhase {
+    /// Settling, or waiting for its onset.
+    Settling,
+    /// Tracked, from the pulse onset on.
+    Tracked,
+    /// Its run ended (or it never had one): free for the next scenario.
+    Free,
+}
+
+/// [`run_setup`] for scenarios of one [`Setup::batch_key`], `L` at a time
+/// side by side; `out[j]` is scenario `setups[j]`'s outcome. Returns the
+/// steps the batch took (each of them `L` lane-steps).
+///
+/// A lane whose run ends takes the next scenario, so the lanes stay full
+/// until the last `L` runs: a batch that waited for its longest run kept
+/// about a fifth of its lanes idle on the reference study
+/// (docs/performance.md). A new scenario starts on a head-injury bin
+/// boundary of the batch's clock (within 0.5 ms of steps of its lane
+/// freeing): the tracker's bin count and the injury ring's position are
+/// the batch's, so a scenario started there bins its head acceleration
+/// exactly as a run of its own.
 #[inline(always)]
 fn run_lanes<S: Real, const L: usize>(
-    setups: [&Setup<S>; L],
-    used: usize,
+    setups: &[&Setup<S>],
     tables: &Tables<S>,
-) -> [CrashOutcome<S>; L] {
-    let wide: Setup<Lanes<S, L>> = Gather::gather(setups);
+    out: &mut [CrashOutcome<S>],
+) -> usize {
+    let n = setups.len();
+    if n == 0 {
+        return 0;
+    }
+    // Lanes beyond the scenarios repeat the last one (and are discarded).
+    let mut running: [&Setup<S>; L] = std::array::from_fn(|l| setups[l.min(n - 1)]);
+    let mut scenario: [usize; L] = std::array::from_fn(|l| l);
+    let mut phase: [LanePhase; L] = std::array::from_fn(|l| {
+        if l < n {
+            LanePhase::Settling
+        } else {
+            LanePhase::Free
+        }
+    });
+    let mut next = L.min(n);
+    let mut wide: Setup<Lanes<S, L>> = Gather::gather(running);
     let mut st = CrashState::initial(&wide);
     let mut trig = Trig::of(&st);
-    let mut out = [CrashOutcome::default(); L];
-    let settle = wide.settle_steps;
-    let mut live = [false; L];
+    let settle = wide.settle_steps as usize;
+    let bin_steps = steps_per_bin(&wide) as usize;
+    // Steps done when each lane's scenario began.
+    let mut began = [0usize; L];
     let mut status = [STATUS_OK; L];
-    // The pulse onset, after the last settling step: `run_setup`'s tracker
-    // and health check; returns the tracker and the steps it will track.
-    let onset = |st: &CrashState<Lanes<S, L>>,
-                 trig: &Trig<Lanes<S, L>>,
-                 out: &mut [CrashOutcome<S>; L],
-                 status: &mut [u32; L],
-                 live: &mut [bool; L]| {
-        let started = Tracker::new(&wide, st, trig, tables);
-        let mut steps = 0;
-        for l in 0..used {
-            let sl = st.lane(l);
-            status[l] = state_status(&sl);
-            if status[l] != STATUS_OK || setups[l].sim_steps == 0 {
-                // `run_setup`'s loop body never runs for this lane.
-                out[l] = started.outcome(&wide, st, l, status[l].max(state_status(&sl)));
-            } else {
-                live[l] = true;
-                steps = steps.max(setups[l].sim_steps);
+    let mut tracker: Option<Tracker<Lanes<S, L>>> = None;
+    let mut i = 0;
+    loop {
+        // Free lanes take the next scenarios, on a bin boundary (the first
+        // scenarios began at step 0, and the trackers' bins count from
+        // their onset, `settle` steps on).
+        if next < n && i % bin_steps == 0 && phase.contains(&LanePhase::Free) {
+            let mut restarted = [false; L];
+            for l in 0..L {
+                if phase[l] == LanePhase::Free && next < n {
+                    running[l] = setups[next];
+                    scenario[l] = next;
+                    phase[l] = LanePhase::Settling;
+                    began[l] = i;
+                    restarted[l] = true;
+                    next += 1;
+                }
+            }
+            wide = Gather::gather(running);
+            let initial = CrashState::initial(&wide);
+            for (l, _) in restarted.iter().enumerate().filter(|(_, r)| **r) {
+                st = st.with_lane(l, initial);
+            }
+            trig = Trig::of(&st);
+        }
+        // Onsets due now: `run_setup`'s tracker and health check, after
+        // the lane's last settling step.
+        let due: [bool; L] =
+            std::array::from_fn(|l| phase[l] == LanePhase::Settling && i - began[l] == settle);
+        if due.contains(&true) {
+            let started = Tracker::new(&wide, &st, &trig, tables);
+            let tracker = match tracker.as_mut() {
+                None => tracker.insert(started),
+                Some(t) => {
+                    for (l, _) in due.iter().enumerate().filter(|(_, d)| **d) {
+                        t.restart_lane(l, &started);
+                    }
+                    t
+                }
+            };
+            for l in 0..L {
+                if !due[l] {
+                    continue;
+                }
+                let sl = st.lane(l);
+                status[l] = state_status(&sl);
+                if status[l] != STATUS_OK || running[l].sim_steps == 0 {
+                    // `run_setup`'s loop body never runs for this lane.
+                    out[scenario[l]] =
+                        tracker.outcome(&wide, &st, l, status[l].max(state_status(&sl)));
+                    phase[l] = LanePhase::Free;
+                } else {
+                    phase[l] = LanePhase::Tracked;
+                }
+            }
+            if next < n && phase.contains(&LanePhase::Free) && i % bin_steps == 0 {
+                // A lane ended at its onset: refill it before stepping.
+                continue;
             }
         }
-        (started, steps)
-    };
-    let mut tracker: Option<Tracker<Lanes<S, L>>> = None;
-    let mut end = settle;
-    if settle == 0 {
-        // No settling: the trackers start before the first step.
-        let (started, steps) = onset(&st, &trig, &mut out, &mut status, &mut live);
-        tracker = Some(started);
-        end = steps;
-    }
-    // Settling and the tracked steps in one loop: one copy of the step in
-    // the compiled code (two took twice the compile time for a few per
-    // cent, the report work settling does not need).
-    let mut i = 0;
-    while i < end {
+        if next >= n && phase.iter().all(|&p| p == LanePhase::Free) {
+            return i;
+        }
         let rep = TrackedReport::of(&step_at(&wide, &mut st, tables, &trig));
         trig = Trig::of(&st);
         i += 1;
-        if i < settle {
-            continue;
-        }
         let Some(tracker) = tracker.as_mut() else {
-            let (started, steps) = onset(&st, &trig, &mut out, &mut status, &mut live);
-            end = settle + steps;
-            tracker = Some(started);
             continue;
         };
-        let k = i - settle - 1;
         tracker.update(&wide, &st, &trig, &rep);
-        for l in 0..used {
-            if !live[l] {
+        for l in 0..L {
+            if phase[l] != LanePhase::Tracked {
                 continue;
             }
+            let k = i - began[l] - settle - 1;
             let check = k % 64 == 63;
             if check {
                 status[l] = state_status(&st.lane(l));
             }
             // Where `run_setup` leaves its loop: the last step, at rest,
             // or the next step's health check failing.
-            if k + 1 == setups[l].sim_steps || status[l] != STATUS_OK || tracker.rested(l) {
+            if k + 1 == running[l].sim_steps as usize || status[l] != STATUS_OK || tracker.rested(l)
+            {
                 let now = if check {
                     status[l]
                 } else {
                     status[l].max(state_status(&st.lane(l)))
                 };
-                out[l] = tracker.outcome(&wide, &st, l, now);
-                live[l] = false;
+                out[scenario[l]] = tracker.outcome(&wide, &st, l, now);
+                phase[l] = LanePhase::Free;
             }
         }
     }
-    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Scenarios of one batch key whose runs end at many different steps.
+    fn spread_setups() -> Vec<Setup<f64>> {
+        // Longest first, as `simulate_lanes` orders them.
+        (0..45)
+            .rev()
+            .map(|j| {
+                let mut p = CrashParams::defaults();
+                assert!(p.set("sim_duration_ms", 20.0 + 9.0 * j as f64));
+                assert!(p.set("pulse_peak_g", 4.0 + (j % 7) as f64 * 2.0));
+                assert!(p.set("mu_seat", 0.2 + 0.04 * (j % 5) as f64));
+                Setup::new(&p)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_free_lane_takes_the_next_scenario_and_keeps_its_outcome_exact() {
+        let tables = Tables::default();
+        let setups = spread_setups();
+        let refs: Vec<&Setup<f64>> = setups.iter().collect();
+        let mut out = vec![CrashOutcome::default(); refs.len()];
+        let batch_steps = run_lanes::<f64, 8>(&refs, &tables, &mut out);
+        let mut steps = Vec::new();
+        for (j, s) in setups.iter().enumerate() {
+            let mut tracked = 0;
+            let one = run_setup(s, &tables, 1, &mut |_, _, _| tracked += 1);
+            steps.push(s.settle_steps as usize + tracked);
+            for (k, (x, y)) in one.values().iter().zip(out[j].values()).enumerate() {
+                assert!(
+                    x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
+                    "scenario {j}, {}: alone {x:e}, in a refilled lane {y:e}",
+                    CRASH_OUTPUTS[k].name
+                );
+            }
+        }
+        // Batches of eight that each wait for their longest run (the
+        // engine before lanes were refilled), against the refilled lanes.
+        let waited: usize = steps.chunks(8).map(|c| c.iter().max().unwrap()).sum();
+        let useful: usize = steps.iter().sum();
+        assert!(
+            batch_steps < waited,
+            "refilled {batch_steps} steps, batches {waited}"
+        );
+        let efficiency = useful as f64 / (8 * batch_steps) as f64;
+        assert!(
+            efficiency > 0.85,
+            "lane-steps used {efficiency:.3} ({useful} of 8 × {batch_steps})"
+        );
+    }
 }
