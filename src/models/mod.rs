@@ -330,8 +330,9 @@ pub trait Model: Sized + Send + Sync + 'static {
     const PARAMS: &'static [ParamSpec] = Self::REGISTRY.params;
     /// The outputs, in outcome order.
     const OUTPUTS: &'static [OutputSpec] = Self::REGISTRY.outputs;
-    /// Scenarios per CPU task of the engine (the batch step's lanes run
-    /// side by side within one).
+    /// Scenarios per CPU task of the engine, at least (the batch step's
+    /// lanes run side by side within one); a large run's tasks take up to
+    /// [`crate::run::CPU_TASK_GROWTH`] times as many ([`crate::run::cpu_task_len`]).
     const CPU_TASK: usize = 1;
 
     /// The outputs a ranking study ranks unless `rank_outputs` says
@@ -466,8 +467,9 @@ impl Model for Crash {
             "`belt_stiffness_n_per_m` set both belts alike; since issue 11 each belt has its own: `lap_belt_stiffness_n_per_m` (both sides together; default 1.6e5, was 8e4) and `shoulder_belt_stiffness_n_per_m` (with the chest's deflection; default 2e4, was 8e4), calibrated to ISO 7176-19 sled kinematics (docs/validation.md)",
         )],
     };
-    // Tasks of a few batches each: the batch step runs
-    // `crash::BATCH_LANES` scenarios side by side.
+    // Tasks of a few rounds of lanes each: the batch step runs
+    // `crash::BATCH_LANES` scenarios side by side, refilling a lane as its
+    // run ends, so only a task's last round leaves lanes idle.
     const CPU_TASK: usize = 4 * crash::BATCH_LANES;
 
     type Params<T: Real> = CrashParams<T>;

@@ -507,7 +507,7 @@ pub(crate) struct Watch<'a> {
 }
 
 /// [`simulate_points`] for the study's model `M`. On the CPU, tasks of
-/// [`Model::CPU_TASK`] scenarios, each sampled and then simulated together
+/// [`cpu_task_len`] scenarios, each sampled and then simulated together
 /// ([`Model::simulate_batch`]; for the bench's baseline, or
 /// [`Engine::one_at_a_time`], one by one with [`Model::simulate`]); on the
 /// device, every scenario sampled in parallel and the whole set handed to
@@ -554,7 +554,7 @@ fn simulate_model<M: Model, T: BatchReal>(
         }
         None => {
             let tables = M::tables(&tables.0);
-            let per_task = M::CPU_TASK;
+            let per_task = cpu_task_len(M::CPU_TASK, count, pool.current_num_threads());
             pool.install(|| {
                 (0..count.div_ceil(per_task))
                     .into_par_iter()
@@ -584,6 +584,23 @@ fn simulate_model<M: Model, T: BatchReal>(
         return Err(Error::Interrupted);
     }
     Ok(rows)
+}
+
+/// The most by which [`cpu_task_len`] multiplies a model's
+/// [`Model::CPU_TASK`].
+pub const CPU_TASK_GROWTH: usize = 8;
+
+/// Scenarios per CPU task: `min_task` (the model's [`Model::CPU_TASK`])
+/// times up to [`CPU_TASK_GROWTH`], as far as the run still gives each
+/// thread four tasks to balance. In a task of the crash model the batch
+/// step's lanes are idle only in its last round, while the longest runs
+/// finish: about a tenth of the lane-steps at 32 scenarios a task on the
+/// reference study, under 2 % at 256 (docs/performance.md). Outputs do not
+/// depend on it: a scenario's sample and outcome are its own.
+pub fn cpu_task_len(min_task: usize, count: usize, threads: usize) -> usize {
+    let min_task = min_task.max(1);
+    let growth = count / (min_task * 4 * threads.max(1));
+    min_task * growth.clamp(1, CPU_TASK_GROWTH)
 }
 
 fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
@@ -1558,6 +1575,24 @@ mod tests {
     use crate::models::crash::params::CrashParams;
     use crate::run::fold::SavedTotals;
     use std::path::Path;
+
+    #[test]
+    fn cpu_tasks_grow_with_the_run_and_keep_four_a_thread() {
+        // The reference bench on this project's 2-core machine.
+        assert_eq!(cpu_task_len(32, 1024, 2), 128);
+        assert_eq!(cpu_task_len(32, 1024, 1), 256);
+        // Never below the model's own size, never above the growth.
+        assert_eq!(cpu_task_len(32, 100, 16), 32);
+        assert_eq!(cpu_task_len(32, 1 << 20, 16), 32 * CPU_TASK_GROWTH);
+        assert_eq!(cpu_task_len(1, 1 << 20, 2), CPU_TASK_GROWTH);
+        // Degenerate inputs give a usable size, not a division by zero.
+        assert_eq!(cpu_task_len(0, 0, 0), 1);
+        for (min, count, threads) in [(32, 1000, 3), (8, 77, 2), (32, 1 << 16, 16)] {
+            let len = cpu_task_len(min, count, threads);
+            assert_eq!(len % min, 0);
+            assert!(len == min || count.div_ceil(len) >= 4 * threads);
+        }
+    }
 
     fn tiny(samples: u64) -> Study {
         let text = format!(
