@@ -239,6 +239,19 @@ impl<T: LaneCopy> LaneCopy for Points<T> {
 }
 
 impl<S: Real, const L: usize> Tracker<Lanes<S, L>> {
+    /// [`Tracker::restart_lane`] for each lane `due`; all of them at once
+    /// (every lane of a batch of short runs ends together) is `fresh`
+    /// itself, its clock included, as for a batch that starts now.
+    fn restart_lanes(&mut self, due: [bool; L], fresh: &Self) {
+        if due.iter().all(|&d| d) {
+            *self = *fresh;
+            return;
+        }
+        for (l, _) in due.iter().enumerate().filter(|(_, d)| **d) {
+            self.restart_lane(l, fresh);
+        }
+    }
+
     /// Lane `l` restarted from `fresh`, a tracker started now ([`Tracker::new`]):
     /// the onset of the scenario that lane `l` took when its last one ended.
     /// The step clock's fields (`bin_count`, the injury ring's position and
@@ -881,8 +894,12 @@ fn run_lanes<S: Real, const L: usize>(
             }
             wide = Gather::gather(running);
             let initial = CrashState::initial(&wide);
-            for (l, _) in restarted.iter().enumerate().filter(|(_, r)| **r) {
-                st = st.with_lane(l, initial);
+            if restarted.iter().all(|&r| r) {
+                st = initial;
+            } else {
+                for (l, _) in restarted.iter().enumerate().filter(|(_, r)| **r) {
+                    st = st.with_lane(l, initial);
+                }
             }
             trig = Trig::of(&st);
         }
@@ -895,9 +912,7 @@ fn run_lanes<S: Real, const L: usize>(
             let tracker = match tracker.as_mut() {
                 None => tracker.insert(started),
                 Some(t) => {
-                    for (l, _) in due.iter().enumerate().filter(|(_, d)| **d) {
-                        t.restart_lane(l, &started);
-                    }
+                    t.restart_lanes(due, &started);
                     t
                 }
             };
