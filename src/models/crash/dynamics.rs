@@ -1152,6 +1152,27 @@ pub fn accelerations<T: Lane>(
     accelerations_at(s, st, tables, &trig)
 }
 
+/// A chair point `r` (chair frame) on the floor: its normal and friction
+/// forces, applied to the chair. A function, not a closure, so that it can
+/// be always inlined: out of line (as the closure was, called four times)
+/// it was compiled for the baseline's SSE2, not the batch step's AVX2 or
+/// AVX-512, and ran at half width.
+#[inline(always)]
+fn chair_floor_contact<T: Lane>(
+    chair: &ChairFrame<T>,
+    dt: T,
+    r: V2<T>,
+    law: &ContactLaw<T>,
+    slip: &mut T,
+    f: &mut Forces<T>,
+    el: &mut T,
+) -> (T, T) {
+    let (p, v, w) = chair.point(r);
+    let (n, ft) = contact_force::<T, false>(-p.z, -v.z, v.x, law, T::of(1e3), slip, dt, el);
+    f.on_chair(w, v2(ft, n));
+    (n, ft)
+}
+
 /// [`accelerations`] given the state's [`Trig`].
 #[inline(always)]
 fn accelerations_at<T: Lane>(
@@ -1222,10 +1243,7 @@ fn accelerations_at<T: Lane>(
     // --- Wheelchair on the floor: tyres, and frame strikes. ---
     let chair_floor =
         |r: V2<T>, law: &ContactLaw<T>, slip: &mut T, f: &mut Forces<T>, el: &mut T| {
-            let (p, v, w) = chair.point(r);
-            let (n, ft) = contact_force::<T, false>(-p.z, -v.z, v.x, law, T::of(1e3), slip, dt, el);
-            f.on_chair(w, v2(ft, n));
-            (n, ft)
+            chair_floor_contact(&chair, dt, r, law, slip, f, el)
         };
     let rear_p = chair.point(s.rear_wheel).0;
     let castor_p = chair.point(s.castor).0;

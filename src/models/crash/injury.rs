@@ -122,7 +122,10 @@ impl<T: Lane> HeadInjury<T> {
     /// *cumulative* 3 ms (possibly in several pieces); this is the
     /// continuous-window variant, equal to it for single-peaked pulses and
     /// never above it otherwise.
-    #[inline]
+    // Always inlined: called from the batch step's loop, it is then
+    // compiled for its vector width (AVX2, AVX-512), not the baseline's
+    // SSE2 (as an out-of-line function it ran at half width).
+    #[inline(always)]
     pub fn push_bin(&mut self, mean_accel_g: T) {
         let n = INJURY_RING_LEN as u32;
         let head = if self.head >= n - 1 { 0 } else { self.head + 1 };

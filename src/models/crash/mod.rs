@@ -123,7 +123,10 @@ struct Points<T> {
 }
 
 /// `trig` is the state's [`Trig`]: `v.rot(c, s)` with its (cos, sin) is
-/// `v.rotated(angle)`.
+/// `v.rotated(angle)`. Always inlined, as are [`head_acceleration`] and
+/// [`HeadInjury::push_bin`]: out of line they were compiled for the
+/// baseline's SSE2, not the batch step's vector width.
+#[inline(always)]
 fn points<T: Lane>(s: &Setup<T>, st: &CrashState<T>, trig: &Trig<T>) -> Points<T> {
     let q = &st.occ_q;
     let [pelvis, torso, head_cs, _] = trig.occ;
@@ -161,6 +164,7 @@ fn pelvis_behind_backrest<T: Lane>(s: &Setup<T>, st: &CrashState<T>, trig: &Trig
 }
 
 /// Head CG acceleration in the inertial frame, m/s² (gravity excluded).
+#[inline(always)]
 fn head_acceleration<T: Lane>(
     s: &Setup<T>,
     st: &CrashState<T>,
