@@ -842,11 +842,11 @@ enum LanePhase {
 /// steps the batch took (each of them `L` lane-steps).
 ///
 /// A lane whose run ends takes the next scenario, so the lanes stay full
-/// until the last `L` runs: a batch that waited for its longest run kept
-/// about a fifth of its lanes idle on the reference study
+/// until the last `L` runs: a batch that waited for its longest run left
+/// a sixth of its lane-steps idle on the reference study
 /// (docs/performance.md). A new scenario starts on a head-injury bin
-/// boundary of the batch's clock (within 0.5 ms of steps of its lane
-/// freeing): the tracker's bin count and the injury ring's position are
+/// boundary of the batch's clock (at most a bin's steps less one after its
+/// lane frees): the tracker's bin count and the injury ring's position are
 /// the batch's, so a scenario started there bins its head acceleration
 /// exactly as a run of its own.
 #[inline(always)]
