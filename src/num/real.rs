@@ -299,6 +299,19 @@ pub trait LaneCopy: Copy {
     fn with_lane(self, l: usize, from: Self) -> Self;
 }
 
+/// `x` with the lanes `which` taken from `from`; with every lane, `from`
+/// whole (fields a type's [`LaneCopy::with_lane`] keeps from `self`, such as
+/// a batch's clock, then come from `from` too: the type's impl says why
+/// that is the same).
+pub fn with_lanes<X: LaneCopy, const L: usize>(x: X, which: &[bool; L], from: X) -> X {
+    if which.iter().all(|&w| w) {
+        return from;
+    }
+    (0..L)
+        .filter(|&l| which[l])
+        .fold(x, |x, l| x.with_lane(l, from))
+}
+
 impl<S: Real, const L: usize> LaneCopy for Lanes<S, L> {
     #[inline]
     fn with_lane(mut self, l: usize, from: Self) -> Self {

@@ -15,7 +15,7 @@ pub use outcome::{CRASH_OUTPUTS, CrashOutcome, crash_output};
 
 use crate::models::crash::injury::{HeadInjury, INJURY_BIN_S};
 use crate::models::crash::params::CrashParams;
-use crate::num::real::{Lane, LaneCopy, LaneMask, Lanes, Real};
+use crate::num::real::{Lane, LaneCopy, LaneMask, Lanes, Real, with_lanes};
 use crate::num::vec2::{V2, v2};
 use dynamics::{
     CrashState, FLOOR_PART_CODES, N_OBSTACLE_PARTS, StepReport, TrackedReport, Trig, step_at,
@@ -242,48 +242,36 @@ impl<T: LaneCopy> LaneCopy for Points<T> {
     }
 }
 
-impl<S: Real, const L: usize> Tracker<Lanes<S, L>> {
-    /// [`Tracker::restart_lane`] for each lane `due`; all of them at once
-    /// (every lane of a batch of short runs ends together) is `fresh`
-    /// itself, its clock included, as for a batch that starts now.
-    fn restart_lanes(&mut self, due: [bool; L], fresh: &Self) {
-        if due.iter().all(|&d| d) {
-            *self = *fresh;
-            return;
+/// Lane `l` restarted from `from`, a tracker started now ([`Tracker::new`]):
+/// the onset of the scenario that lane `l` took when its last one ended.
+/// The step clock's fields (`bin_count`, the injury ring's position and
+/// count) stay the batch's: the lane's scenario began on a bin boundary,
+/// so its bins are those of a tracker of its own (see `run_lanes`). Every
+/// lane restarted at once ([`with_lanes`]) takes `from`'s clock as well,
+/// as a batch that starts now would.
+impl<S: Real, const L: usize> LaneCopy for Tracker<Lanes<S, L>> {
+    fn with_lane(self, l: usize, from: Self) -> Self {
+        Tracker {
+            origin: self.origin.with_lane(l, from.origin),
+            torso0: self.torso0.with_lane(l, from.torso0),
+            pitch0: self.pitch0.with_lane(l, from.pitch0),
+            out: self.out.with_lane(l, from.out),
+            pitch_extreme: self.pitch_extreme.with_lane(l, from.pitch_extreme),
+            joint_overrun: self.joint_overrun.with_lane(l, from.joint_overrun),
+            overrun_m: self.overrun_m.with_lane(l, from.overrun_m),
+            kinetic0_j: self.kinetic0_j.with_lane(l, from.kinetic0_j),
+            load_work_j: self.load_work_j.with_lane(l, from.load_work_j),
+            load_work_in_j: self.load_work_in_j.with_lane(l, from.load_work_in_j),
+            energy_excess_j: self.energy_excess_j.with_lane(l, from.energy_excess_j),
+            audit_pending: self.audit_pending.with_lane(l, from.audit_pending),
+            pulse_end_s: self.pulse_end_s.with_lane(l, from.pulse_end_s),
+            rest_steps: self.rest_steps.with_lane(l, from.rest_steps),
+            hold_steps: self.hold_steps,
+            injury: self.injury.with_lane(l, from.injury),
+            bin_sum: self.bin_sum.with_lane(l, from.bin_sum),
+            bin_count: self.bin_count,
+            steps_per_bin: self.steps_per_bin,
         }
-        for (l, _) in due.iter().enumerate().filter(|(_, d)| **d) {
-            self.restart_lane(l, fresh);
-        }
-    }
-
-    /// Lane `l` restarted from `fresh`, a tracker started now ([`Tracker::new`]):
-    /// the onset of the scenario that lane `l` took when its last one ended.
-    /// The step clock's fields (`bin_count`, the injury ring's position and
-    /// count) stay the batch's: the lane's scenario began on a bin boundary,
-    /// so its bins are those of a tracker of its own (see `run_lanes`).
-    fn restart_lane(&mut self, l: usize, fresh: &Self) {
-        let t = *self;
-        *self = Tracker {
-            origin: t.origin.with_lane(l, fresh.origin),
-            torso0: t.torso0.with_lane(l, fresh.torso0),
-            pitch0: t.pitch0.with_lane(l, fresh.pitch0),
-            out: t.out.with_lane(l, fresh.out),
-            pitch_extreme: t.pitch_extreme.with_lane(l, fresh.pitch_extreme),
-            joint_overrun: t.joint_overrun.with_lane(l, fresh.joint_overrun),
-            overrun_m: t.overrun_m.with_lane(l, fresh.overrun_m),
-            kinetic0_j: t.kinetic0_j.with_lane(l, fresh.kinetic0_j),
-            load_work_j: t.load_work_j.with_lane(l, fresh.load_work_j),
-            load_work_in_j: t.load_work_in_j.with_lane(l, fresh.load_work_in_j),
-            energy_excess_j: t.energy_excess_j.with_lane(l, fresh.energy_excess_j),
-            audit_pending: t.audit_pending.with_lane(l, fresh.audit_pending),
-            pulse_end_s: t.pulse_end_s.with_lane(l, fresh.pulse_end_s),
-            rest_steps: t.rest_steps.with_lane(l, fresh.rest_steps),
-            hold_steps: t.hold_steps,
-            injury: t.injury.with_lane(l, fresh.injury),
-            bin_sum: t.bin_sum.with_lane(l, fresh.bin_sum),
-            bin_count: t.bin_count,
-            steps_per_bin: t.steps_per_bin,
-        };
     }
 }
 
@@ -898,13 +886,7 @@ fn run_lanes<S: Real, const L: usize>(
             }
             wide = Gather::gather(running);
             let initial = CrashState::initial(&wide);
-            if restarted.iter().all(|&r| r) {
-                st = initial;
-            } else {
-                for (l, _) in restarted.iter().enumerate().filter(|(_, r)| **r) {
-                    st = st.with_lane(l, initial);
-                }
-            }
+            st = with_lanes(st, &restarted, initial);
             trig = Trig::of(&st);
         }
         // Onsets due now: `run_setup`'s tracker and health check, after
@@ -916,7 +898,7 @@ fn run_lanes<S: Real, const L: usize>(
             let tracker = match tracker.as_mut() {
                 None => tracker.insert(started),
                 Some(t) => {
-                    t.restart_lanes(due, &started);
+                    *t = with_lanes(*t, &due, started);
                     t
                 }
             };
@@ -935,10 +917,10 @@ fn run_lanes<S: Real, const L: usize>(
                     phase[l] = LanePhase::Tracked;
                 }
             }
-            if next < n && phase.contains(&LanePhase::Free) && i % bin_steps == 0 {
-                // A lane ended at its onset: refill it before stepping.
-                continue;
-            }
+            // A lane that ended at its onset is refilled before the step, if
+            // this is a bin boundary (no lane is due twice: it is tracked
+            // or free now).
+            continue;
         }
         if next >= n && phase.iter().all(|&p| p == LanePhase::Free) {
             return i;
