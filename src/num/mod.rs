@@ -3,6 +3,7 @@
 //! model code: a model uses these, never the other way round.
 
 pub mod real;
+pub mod trig;
 pub mod vec2;
 
 /// A power of two `p` that brings `max_abs` into [1, 2) when `max_abs`

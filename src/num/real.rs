@@ -12,6 +12,8 @@
 
 use num_traits::Float;
 
+use super::trig;
+
 pub trait Real:
     Float + bytemuck::Pod + Send + Sync + std::fmt::Debug + std::fmt::Display + Default + 'static
 {
@@ -19,6 +21,21 @@ pub trait Real:
     fn of(v: f64) -> Self;
     /// Converts to f64 for reporting.
     fn f64(self) -> f64;
+    /// (cos, sin) by a branch-free method, valid where
+    /// [`Real::cos_sin_kernel_valid`] holds: a loop of it over lanes
+    /// vectorises. libm's `sin_cos` unless the type has one (f32 has
+    /// [`trig::cos_sin_f32_poly`]; f64, the reference, keeps libm).
+    #[inline(always)]
+    fn cos_sin_kernel(self) -> (Self, Self) {
+        let (s, c) = Float::sin_cos(self);
+        (c, s)
+    }
+    /// Whether [`Real::cos_sin_kernel`] is valid for `self`; where it is
+    /// not, the step takes libm's `sin_cos`.
+    #[inline(always)]
+    fn cos_sin_kernel_valid(self) -> bool {
+        true
+    }
 }
 
 impl Real for f32 {
@@ -29,6 +46,14 @@ impl Real for f32 {
     #[inline(always)]
     fn f64(self) -> f64 {
         self as f64
+    }
+    #[inline(always)]
+    fn cos_sin_kernel(self) -> (Self, Self) {
+        trig::cos_sin_f32_poly(self)
+    }
+    #[inline(always)]
+    fn cos_sin_kernel_valid(self) -> bool {
+        trig::cos_sin_f32_in_range(self)
     }
 }
 
@@ -51,7 +76,8 @@ impl Real for f64 {
 /// For a scalar the mask is a `bool` and `choose` is the `if` it replaces,
 /// so the scalar step is the same code it was; for lanes both sides are
 /// computed and blended. Every lane operation is the scalar operation on
-/// that lane (no fused multiply–add, the same libm calls), so each lane of a
+/// that lane (no fused multiply–add, the same libm calls and the same f32
+/// trigonometric polynomial), so each lane of a
 /// [`Lanes`] step is its scenario's scalar step bit for bit.
 ///
 /// The methods repeat `Float`'s names so the step reads as before; only
@@ -88,8 +114,9 @@ pub trait Lane:
     fn sqrt(self) -> Self;
     fn sin(self) -> Self;
     fn cos(self) -> Self;
-    /// (cos, sin): one libm `sincos` per lane, as the compiler makes of a
-    /// scalar's adjacent `cos` and `sin`.
+    /// (cos, sin): the scalar's [`Real::cos_sin_kernel`] where it is valid,
+    /// else libm's `sin_cos` (for f64 always libm; for f32 a polynomial that
+    /// vectorises across lanes, within 2 ulp for a turn either way).
     fn cos_sin(self) -> (Self, Self);
     fn is_finite(self) -> Self::Mask;
     fn is_nan(self) -> Self::Mask;
@@ -188,8 +215,12 @@ impl<T: Real> Lane for T {
     }
     #[inline(always)]
     fn cos_sin(self) -> (Self, Self) {
-        let (s, c) = Float::sin_cos(self);
-        (c, s)
+        if self.cos_sin_kernel_valid() {
+            self.cos_sin_kernel()
+        } else {
+            let (s, c) = Float::sin_cos(self);
+            (c, s)
+        }
     }
     #[inline(always)]
     fn is_finite(self) -> bool {
@@ -397,6 +428,22 @@ impl<S: Real, const L: usize> Lanes<S, L> {
     }
 }
 
+/// libm's (cos, sin) in the lanes of `x` where the branch-free kernel is
+/// not valid: out of line and cold, so the batch step's vector loop carries
+/// one call instead of a libm call per lane.
+#[cold]
+#[inline(never)]
+fn libm_cos_sin_where_invalid<S: Real, const L: usize>(
+    x: Lanes<S, L>,
+    valid: &[bool; L],
+    c: &mut Lanes<S, L>,
+    s: &mut Lanes<S, L>,
+) {
+    for i in (0..L).filter(|&i| !valid[i]) {
+        (s.0[i], c.0[i]) = Float::sin_cos(x.0[i]);
+    }
+}
+
 impl<S: Real, const L: usize> Lane for Lanes<S, L> {
     type Scalar = S;
     type Mask = Mask<L>;
@@ -450,9 +497,17 @@ impl<S: Real, const L: usize> Lane for Lanes<S, L> {
     }
     #[inline(always)]
     fn cos_sin(self) -> (Self, Self) {
+        // The branch-free kernel in every lane (one vector loop), then
+        // libm in the rare lane it does not cover: each lane is the
+        // scalar `cos_sin` of its value.
         let (mut c, mut s) = (self, self);
+        let mut valid = [true; L];
         for i in 0..L {
-            (s.0[i], c.0[i]) = Float::sin_cos(self.0[i]);
+            (c.0[i], s.0[i]) = self.0[i].cos_sin_kernel();
+            valid[i] = self.0[i].cos_sin_kernel_valid();
+        }
+        if !Mask(valid).all() {
+            libm_cos_sin_where_invalid(self, &valid, &mut c, &mut s);
         }
         (c, s)
     }
