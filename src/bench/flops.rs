@@ -199,6 +199,7 @@ impl fmt::Display for Counted {
 }
 
 impl Real for Counted {
+    type MaskBits = u64;
     #[inline(always)]
     fn of(v: f64) -> Self {
         Counted(v)

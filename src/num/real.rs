@@ -21,6 +21,8 @@ pub trait Real:
     fn of(v: f64) -> Self;
     /// Converts to f64 for reporting.
     fn f64(self) -> f64;
+    /// The integer as wide as this float: a [`Mask`] lane of [`Lanes`] of it.
+    type MaskBits: MaskBits;
     /// (cos, sin) by a branch-free method, valid where
     /// [`Real::cos_sin_kernel_valid`] holds: a loop of it over lanes
     /// vectorises. libm's `sin_cos` unless the type has one (f32 has
@@ -39,6 +41,7 @@ pub trait Real:
 }
 
 impl Real for f32 {
+    type MaskBits = u32;
     #[inline(always)]
     fn of(v: f64) -> Self {
         v as f32
@@ -58,6 +61,7 @@ impl Real for f32 {
 }
 
 impl Real for f64 {
+    type MaskBits = u64;
     #[inline(always)]
     fn of(v: f64) -> Self {
         v
@@ -269,32 +273,98 @@ impl<T: Real> Lane for T {
 #[repr(transparent)]
 pub struct Lanes<S, const L: usize>(pub [S; L]);
 
-/// Lane-wise truth values of a [`Lanes`] comparison.
+/// Lane-wise truth values of a [`Lanes`] comparison: in each lane all ones
+/// (true) or zero (false), an integer as wide as the lane's float (`B` is
+/// [`Real::MaskBits`]). That is the form a vector compare writes and a
+/// blend reads, so a mask goes from one to the other in its register; a
+/// `bool` per lane would be packed to bytes after every compare and
+/// widened again before every select.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(transparent)]
-pub struct Mask<const L: usize>(pub [bool; L]);
+pub struct Mask<B, const L: usize>(pub [B; L]);
 
-impl<const L: usize> std::ops::BitAnd for Mask<L> {
+/// A [`Mask`] lane: an unsigned integer the width of the lane's float.
+pub trait MaskBits:
+    Copy
+    + PartialEq
+    + Send
+    + Sync
+    + std::fmt::Debug
+    + 'static
+    + std::ops::BitAnd<Output = Self>
+    + std::ops::BitOr<Output = Self>
+    + std::ops::Not<Output = Self>
+{
+    /// All ones.
+    const TRUE: Self;
+    /// Zero.
+    const FALSE: Self;
+    /// Whether the lane is true, read from its sign bit (what a blend
+    /// instruction reads).
+    fn is_true(self) -> bool;
+    #[inline(always)]
+    fn of_bool(b: bool) -> Self {
+        if b { Self::TRUE } else { Self::FALSE }
+    }
+}
+
+impl MaskBits for u32 {
+    const TRUE: Self = u32::MAX;
+    const FALSE: Self = 0;
+    #[inline(always)]
+    fn is_true(self) -> bool {
+        (self as i32) < 0
+    }
+}
+
+impl MaskBits for u64 {
+    const TRUE: Self = u64::MAX;
+    const FALSE: Self = 0;
+    #[inline(always)]
+    fn is_true(self) -> bool {
+        (self as i64) < 0
+    }
+}
+
+impl<B: MaskBits, const L: usize> Mask<B, L> {
+    /// Lane `i`'s truth value.
+    #[inline(always)]
+    pub fn lane(self, i: usize) -> bool {
+        self.0[i].is_true()
+    }
+    /// The lanes' truth values as `bool`s.
+    #[inline(always)]
+    pub fn to_bools(self) -> [bool; L] {
+        std::array::from_fn(|i| self.lane(i))
+    }
+    /// From `bool`s.
+    #[inline(always)]
+    pub fn from_bools(b: [bool; L]) -> Self {
+        Mask(b.map(B::of_bool))
+    }
+}
+
+impl<B: MaskBits, const L: usize> std::ops::BitAnd for Mask<B, L> {
     type Output = Self;
     #[inline(always)]
     fn bitand(mut self, o: Self) -> Self {
         for i in 0..L {
-            self.0[i] &= o.0[i];
+            self.0[i] = self.0[i] & o.0[i];
         }
         self
     }
 }
-impl<const L: usize> std::ops::BitOr for Mask<L> {
+impl<B: MaskBits, const L: usize> std::ops::BitOr for Mask<B, L> {
     type Output = Self;
     #[inline(always)]
     fn bitor(mut self, o: Self) -> Self {
         for i in 0..L {
-            self.0[i] |= o.0[i];
+            self.0[i] = self.0[i] | o.0[i];
         }
         self
     }
 }
-impl<const L: usize> std::ops::Not for Mask<L> {
+impl<B: MaskBits, const L: usize> std::ops::Not for Mask<B, L> {
     type Output = Self;
     #[inline(always)]
     fn not(mut self) -> Self {
@@ -304,19 +374,19 @@ impl<const L: usize> std::ops::Not for Mask<L> {
         self
     }
 }
-impl<const L: usize> LaneMask for Mask<L> {
+impl<B: MaskBits, const L: usize> LaneMask for Mask<B, L> {
     #[inline(always)]
     fn all(self) -> bool {
         // Folded without short-circuit so it compiles to one vector test.
-        self.0.iter().fold(true, |a, &b| a & b)
+        self.0.iter().fold(true, |a, &b| a & b.is_true())
     }
     #[inline(always)]
     fn any(self) -> bool {
-        self.0.iter().fold(false, |a, &b| a | b)
+        self.0.iter().fold(false, |a, &b| a | b.is_true())
     }
     #[inline(always)]
     fn splat(b: bool) -> Self {
-        Mask([b; L])
+        Mask([B::of_bool(b); L])
     }
 }
 
@@ -351,7 +421,7 @@ impl<S: Real, const L: usize> LaneCopy for Lanes<S, L> {
     }
 }
 
-impl<const L: usize> LaneCopy for Mask<L> {
+impl<B: MaskBits, const L: usize> LaneCopy for Mask<B, L> {
     #[inline]
     fn with_lane(mut self, l: usize, from: Self) -> Self {
         self.0[l] = from.0[l];
@@ -419,10 +489,10 @@ impl<S: Real, const L: usize> Lanes<S, L> {
         self
     }
     #[inline(always)]
-    fn test(self, o: Self, f: impl Fn(S, S) -> bool) -> Mask<L> {
-        let mut m = [false; L];
+    fn test(self, o: Self, f: impl Fn(S, S) -> bool) -> Mask<S::MaskBits, L> {
+        let mut m = [<S::MaskBits as MaskBits>::FALSE; L];
         for i in 0..L {
-            m[i] = f(self.0[i], o.0[i]);
+            m[i] = MaskBits::of_bool(f(self.0[i], o.0[i]));
         }
         Mask(m)
     }
@@ -446,7 +516,7 @@ fn libm_cos_sin_where_invalid<S: Real, const L: usize>(
 
 impl<S: Real, const L: usize> Lane for Lanes<S, L> {
     type Scalar = S;
-    type Mask = Mask<L>;
+    type Mask = Mask<S::MaskBits, L>;
     #[inline(always)]
     fn of(v: f64) -> Self {
         Lanes([<S as Real>::of(v); L])
@@ -506,44 +576,81 @@ impl<S: Real, const L: usize> Lane for Lanes<S, L> {
             (c.0[i], s.0[i]) = self.0[i].cos_sin_kernel();
             valid[i] = self.0[i].cos_sin_kernel_valid();
         }
-        if !Mask(valid).all() {
+        if !valid.iter().fold(true, |a, &v| a & v) {
             libm_cos_sin_where_invalid(self, &valid, &mut c, &mut s);
         }
         (c, s)
     }
     #[inline(always)]
-    fn is_finite(self) -> Mask<L> {
+    fn is_finite(self) -> Self::Mask {
         self.test(self, |a, _| a.is_finite())
     }
     #[inline(always)]
-    fn is_nan(self) -> Mask<L> {
+    fn is_nan(self) -> Self::Mask {
         self.test(self, |a, _| a.is_nan())
     }
     #[inline(always)]
-    fn lt(self, o: Self) -> Mask<L> {
+    fn lt(self, o: Self) -> Self::Mask {
         self.test(o, |a, b| a < b)
     }
     #[inline(always)]
-    fn le(self, o: Self) -> Mask<L> {
+    fn le(self, o: Self) -> Self::Mask {
         self.test(o, |a, b| a <= b)
     }
     #[inline(always)]
-    fn gt(self, o: Self) -> Mask<L> {
+    fn gt(self, o: Self) -> Self::Mask {
         self.test(o, |a, b| a > b)
     }
     #[inline(always)]
-    fn ge(self, o: Self) -> Mask<L> {
+    fn ge(self, o: Self) -> Self::Mask {
         self.test(o, |a, b| a >= b)
     }
     #[inline(always)]
-    fn select(m: Mask<L>, mut a: Self, b: Self) -> Self {
+    fn select(m: Self::Mask, mut a: Self, b: Self) -> Self {
         for i in 0..L {
-            a.0[i] = if m.0[i] { a.0[i] } else { b.0[i] };
+            a.0[i] = if m.0[i].is_true() { a.0[i] } else { b.0[i] };
         }
         a
     }
     #[inline(always)]
-    fn choose(m: Mask<L>, a: impl FnOnce() -> Self, b: impl FnOnce() -> Self) -> Self {
+    fn choose(m: Self::Mask, a: impl FnOnce() -> Self, b: impl FnOnce() -> Self) -> Self {
         Self::select(m, a(), b())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_mask_lane_is_all_ones_or_zero_and_picks_its_lane() {
+        let a = Lanes([1.0f32, -2.0, f32::NAN, 4.0, 0.0, -0.0, 7.0, f32::INFINITY]);
+        let b = Lanes([0.0f32; 8]);
+        let gt = a.gt(b);
+        assert_eq!(
+            gt.0,
+            [u32::MAX, 0, 0, u32::MAX, 0, 0, u32::MAX, u32::MAX],
+            "a compare writes all ones or zero"
+        );
+        let not = !gt;
+        let both = gt & not;
+        let either = gt | not;
+        for i in 0..8 {
+            let want = a.0[i] > 0.0;
+            assert_eq!(gt.lane(i), want);
+            assert_eq!(not.lane(i), !want);
+            assert!(!both.lane(i) && either.lane(i));
+            let picked = Lane::select(gt, a, b).0[i];
+            let expect = if want { a.0[i] } else { b.0[i] };
+            assert_eq!(picked.to_bits(), expect.to_bits());
+        }
+        assert!(!gt.all() && gt.any() && either.all() && !both.any());
+        assert_eq!(Mask::<u64, 4>::splat(true).0, [u64::MAX; 4]);
+        assert_eq!(
+            Mask::<u64, 3>::from_bools([true, false, true]).to_bools(),
+            [true, false, true]
+        );
+        let m = Mask::<u32, 4>::splat(false).with_lane(2, Mask::splat(true));
+        assert_eq!(m.to_bools(), [false, false, true, false]);
     }
 }
