@@ -14,6 +14,14 @@ use num_traits::Float;
 
 use super::trig;
 
+/// libm's (cos, sin): the reference trigonometry, and the fallback where a
+/// type's [`Real::cos_sin_kernel`] is not valid.
+#[inline(always)]
+fn libm_cos_sin<S: Float>(x: S) -> (S, S) {
+    let (s, c) = x.sin_cos();
+    (c, s)
+}
+
 pub trait Real:
     Float + bytemuck::Pod + Send + Sync + std::fmt::Debug + std::fmt::Display + Default + 'static
 {
@@ -29,8 +37,7 @@ pub trait Real:
     /// [`trig::cos_sin_f32_poly`]; f64, the reference, keeps libm).
     #[inline(always)]
     fn cos_sin_kernel(self) -> (Self, Self) {
-        let (s, c) = Float::sin_cos(self);
-        (c, s)
+        libm_cos_sin(self)
     }
     /// Whether [`Real::cos_sin_kernel`] is valid for `self`; where it is
     /// not, the step takes libm's `sin_cos`.
@@ -222,8 +229,7 @@ impl<T: Real> Lane for T {
         if self.cos_sin_kernel_valid() {
             self.cos_sin_kernel()
         } else {
-            let (s, c) = Float::sin_cos(self);
-            (c, s)
+            libm_cos_sin(self)
         }
     }
     #[inline(always)]
@@ -331,16 +337,6 @@ impl<B: MaskBits, const L: usize> Mask<B, L> {
     #[inline(always)]
     pub fn lane(self, i: usize) -> bool {
         self.0[i].is_true()
-    }
-    /// The lanes' truth values as `bool`s.
-    #[inline(always)]
-    pub fn to_bools(self) -> [bool; L] {
-        std::array::from_fn(|i| self.lane(i))
-    }
-    /// From `bool`s.
-    #[inline(always)]
-    pub fn from_bools(b: [bool; L]) -> Self {
-        Mask(b.map(B::of_bool))
     }
 }
 
@@ -505,12 +501,12 @@ impl<S: Real, const L: usize> Lanes<S, L> {
 #[inline(never)]
 fn libm_cos_sin_where_invalid<S: Real, const L: usize>(
     x: Lanes<S, L>,
-    valid: &[bool; L],
+    valid: Mask<S::MaskBits, L>,
     c: &mut Lanes<S, L>,
     s: &mut Lanes<S, L>,
 ) {
-    for i in (0..L).filter(|&i| !valid[i]) {
-        (s.0[i], c.0[i]) = Float::sin_cos(x.0[i]);
+    for i in (0..L).filter(|&i| !valid.lane(i)) {
+        (c.0[i], s.0[i]) = libm_cos_sin(x.0[i]);
     }
 }
 
@@ -571,13 +567,12 @@ impl<S: Real, const L: usize> Lane for Lanes<S, L> {
         // libm in the rare lane it does not cover: each lane is the
         // scalar `cos_sin` of its value.
         let (mut c, mut s) = (self, self);
-        let mut valid = [true; L];
         for i in 0..L {
             (c.0[i], s.0[i]) = self.0[i].cos_sin_kernel();
-            valid[i] = self.0[i].cos_sin_kernel_valid();
         }
-        if !valid.iter().fold(true, |a, &v| a & v) {
-            libm_cos_sin_where_invalid(self, &valid, &mut c, &mut s);
+        let valid = self.test(self, |a, _| a.cos_sin_kernel_valid());
+        if !valid.all() {
+            libm_cos_sin_where_invalid(self, valid, &mut c, &mut s);
         }
         (c, s)
     }
@@ -646,11 +641,12 @@ mod tests {
         }
         assert!(!gt.all() && gt.any() && either.all() && !both.any());
         assert_eq!(Mask::<u64, 4>::splat(true).0, [u64::MAX; 4]);
-        assert_eq!(
-            Mask::<u64, 3>::from_bools([true, false, true]).to_bools(),
-            [true, false, true]
-        );
+        assert_eq!(Mask::<u64, 3>::splat(false).0, [0; 3]);
         let m = Mask::<u32, 4>::splat(false).with_lane(2, Mask::splat(true));
-        assert_eq!(m.to_bools(), [false, false, true, false]);
+        assert_eq!(m.0, [0, 0, u32::MAX, 0]);
+        assert_eq!(
+            (0..4).map(|i| m.lane(i)).collect::<Vec<_>>(),
+            [false, false, true, false]
+        );
     }
 }

@@ -42,7 +42,7 @@ pub fn cos_sin_f32_in_range(x: f32) -> bool {
 /// (cos x, sin x) for |x| ≤ [`COS_SIN_F32_LIMIT`], within 2 ulp of the
 /// exact values (the unit test sweeps the range against f64). Branch-free,
 /// so a loop over lanes of it vectorises; outside the range its result is
-/// meaningless and [`cos_sin_f32`] takes libm's.
+/// meaningless and the step's `Lane::cos_sin` takes libm's.
 #[inline(always)]
 pub fn cos_sin_f32_poly(x: f32) -> (f32, f32) {
     let k = x * std::f32::consts::FRAC_2_PI;
@@ -65,20 +65,15 @@ pub fn cos_sin_f32_poly(x: f32) -> (f32, f32) {
     )
 }
 
-/// (cos x, sin x) in f32: the polynomial where it is valid, else libm.
-#[inline(always)]
-pub fn cos_sin_f32(x: f32) -> (f32, f32) {
-    if cos_sin_f32_in_range(x) {
-        cos_sin_f32_poly(x)
-    } else {
-        let (s, c) = x.sin_cos();
-        (c, s)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::num::real::Lane;
+
+    /// The step's f32 (cos, sin): the polynomial where valid, else libm.
+    fn cos_sin_f32(x: f32) -> (f32, f32) {
+        Lane::cos_sin(x)
+    }
 
     /// The f32 spacing at |v| (at the smallest normal for smaller |v|).
     fn ulp(v: f64) -> f64 {
@@ -190,7 +185,7 @@ mod tests {
 
     #[test]
     fn each_lane_of_a_batch_is_the_scalar_step_s_cos_sin() {
-        use crate::num::real::{Lane, Lanes};
+        use crate::num::real::Lanes;
         // Lanes in and out of the polynomial's range, so the batch takes
         // both its vector loop and its libm lanes.
         let rows: [[f32; 8]; 3] = [
@@ -204,10 +199,6 @@ mod tests {
                 let (cx, sx) = Lane::cos_sin(x);
                 assert_eq!(c.0[i].to_bits(), cx.to_bits(), "cos {x}");
                 assert_eq!(s.0[i].to_bits(), sx.to_bits(), "sin {x}");
-                assert_eq!((cx.to_bits(), sx.to_bits()), {
-                    let (a, b) = cos_sin_f32(x);
-                    (a.to_bits(), b.to_bits())
-                });
             }
         }
         // f64, the reference, keeps libm in every lane.
